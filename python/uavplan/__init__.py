@@ -1,0 +1,21 @@
+"""uavplan: UAV path planning on NumPy occupancy grids, with a Rust core.
+
+Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
+cell units.
+"""
+from . import maps, metrics
+from ._core import OccupancyGrid
+from .planning import HEURISTICS, astar, astar_many, line_of_sight
+from .result import PlanResult
+
+__all__ = [
+    "HEURISTICS",
+    "OccupancyGrid",
+    "PlanResult",
+    "astar",
+    "astar_many",
+    "line_of_sight",
+    "maps",
+    "metrics",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,74 @@
+"""Grid search: A* on an occupancy grid, one query or many in parallel."""
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence
+
+from . import _core
+from .result import PlanResult
+
+__all__ = ["astar", "astar_many", "line_of_sight", "HEURISTICS"]
+
+HEURISTICS = ("octile", "euclidean", "manhattan", "chebyshev", "zero")
+
+
+def astar(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    heuristic: str = "octile",
+    weight: float = 1.0,
+    corner_cutting: bool = False,
+    max_expansions: Optional[int] = None,
+) -> PlanResult:
+    """Shortest path from ``start`` to ``goal`` on a 2D (8-connected) or 3D (26-connected) grid.
+
+    ``grid`` is an :class:`OccupancyGrid` or an array indexed ``[x, y]`` / ``[x, y, z]``,
+    nonzero = blocked. Steps cost 1, sqrt 2, sqrt 3. Without ``corner_cutting`` a diagonal step
+    needs every cell of its bounding box free (the MovingAI rule). ``weight > 1`` gives weighted
+    A* (cost at most ``weight`` times the optimum). ``max_expansions`` bounds the work; reaching
+    it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
+    interpreter is released during the search.
+    """
+    raw = _core.search(
+        grid,
+        start,
+        goal,
+        heuristic=heuristic,
+        weight=weight,
+        corner_cutting=corner_cutting,
+        max_expansions=max_expansions,
+    )
+    return PlanResult._from_core(raw)
+
+
+def astar_many(
+    grid: Any,
+    starts: Sequence[Sequence[int]],
+    goals: Sequence[Sequence[int]],
+    *,
+    heuristic: str = "octile",
+    weight: float = 1.0,
+    corner_cutting: bool = False,
+    max_expansions: Optional[int] = None,
+) -> list[PlanResult]:
+    """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
+    interpreter released. Options as for :func:`astar`."""
+    raws = _core.search_many(
+        grid,
+        starts,
+        goals,
+        heuristic=heuristic,
+        weight=weight,
+        corner_cutting=corner_cutting,
+        max_expansions=max_expansions,
+    )
+    return [PlanResult._from_core(r) for r in raws]
+
+
+def line_of_sight(grid: Any, a: Sequence[float], b: Sequence[float], *, corner_cutting: bool = False) -> bool:
+    """Whether the straight segment from ``a`` to ``b`` (cell units, may be fractional) touches
+    no blocked cell. Cell ``c`` is the unit square (cube) centred on ``c``; without
+    ``corner_cutting`` touching a blocked cell's edge or corner counts as a collision, with it
+    only entering its interior does. Points must lie within the grid's extent ``[-0.5, n - 0.5]``."""
+    return _core.line_of_sight(grid, a, b, corner_cutting)

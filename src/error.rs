@@ -1,0 +1,20 @@
+//! The one error type of the core. The binding layer maps each variant to one Python exception.
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CoreError {
+    /// A value is of the right kind but not acceptable (maps to `ValueError`).
+    #[error("{0}")]
+    InvalidArgument(String),
+    /// A coordinate lies outside the grid (maps to `IndexError`).
+    #[error("{0}")]
+    OutOfBounds(String),
+}
+
+pub type Result<T> = std::result::Result<T, CoreError>;
+
+/// Shorthand for an `InvalidArgument` error built with `format!`.
+#[macro_export]
+macro_rules! invalid {
+    ($($arg:tt)*) => { $crate::error::CoreError::InvalidArgument(format!($($arg)*)) };
+}

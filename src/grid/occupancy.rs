@@ -1,0 +1,250 @@
+//! A 2D or 3D occupancy grid stored one byte per cell with a one-cell blocked border, so that
+//! neighbour look-ups in the search need no bounds checks.
+use super::obstacle_count::ObstacleCounts;
+use crate::error::{CoreError, Result};
+use crate::invalid;
+use std::sync::OnceLock;
+
+/// Occupancy grid indexed `[x, y]` or `[x, y, z]`; a blocked cell is stored as 1.
+///
+/// 2D grids are stored as 3D grids of depth one without padding along z, so one search serves
+/// both. Everything outside the grid reads as blocked.
+#[derive(Debug, Clone)]
+pub struct OccupancyGrid {
+    ndim: usize,
+    dims: [usize; 3],
+    pad: [usize; 3],
+    padded: [usize; 3],
+    cells: Vec<u8>,
+    blocked: usize,
+    counts: OnceLock<ObstacleCounts>,
+    move_bits: [OnceLock<Vec<u8>>; 2],
+}
+
+impl OccupancyGrid {
+    /// Builds a grid from its shape and the blocked flags in row-major order of `[x, y(, z)]`.
+    pub fn from_blocked<I: IntoIterator<Item = bool>>(shape: &[usize], blocked: I) -> Result<Self> {
+        let mut grid = Self::empty(shape)?;
+        let [nx, ny, nz] = grid.dims;
+        let mut it = blocked.into_iter();
+        let mut count = 0usize;
+        for x in 0..nx {
+            for y in 0..ny {
+                let row = grid.index([x, y, 0]);
+                for z in 0..nz {
+                    let b = it
+                        .next()
+                        .ok_or_else(|| invalid!("grid: fewer cells than its shape {shape:?}"))?;
+                    grid.cells[row + z] = b as u8;
+                    count += b as usize;
+                }
+            }
+        }
+        if it.next().is_some() {
+            return Err(invalid!("grid: more cells than its shape {shape:?}"));
+        }
+        grid.blocked = count;
+        Ok(grid)
+    }
+
+    /// A grid of the given shape with every cell free.
+    pub fn empty(shape: &[usize]) -> Result<Self> {
+        if shape.len() != 2 && shape.len() != 3 {
+            return Err(invalid!(
+                "grid: must be 2D [x, y] or 3D [x, y, z], got {} dimensions",
+                shape.len()
+            ));
+        }
+        if shape.iter().any(|&n| n == 0) {
+            return Err(invalid!(
+                "grid: every axis must have at least one cell, got shape {shape:?}"
+            ));
+        }
+        let ndim = shape.len();
+        let dims = [shape[0], shape[1], if ndim == 3 { shape[2] } else { 1 }];
+        let pad = [1, 1, usize::from(ndim == 3)];
+        let padded = [dims[0] + 2, dims[1] + 2, dims[2] + 2 * pad[2]];
+        let total = padded
+            .iter()
+            .try_fold(1usize, |acc, &n| acc.checked_mul(n))
+            .filter(|&n| n < u32::MAX as usize)
+            .ok_or_else(|| invalid!("grid: shape {shape:?} has too many cells (limit 2^32)"))?;
+        let mut grid = Self {
+            ndim,
+            dims,
+            pad,
+            padded,
+            cells: vec![1; total],
+            blocked: 0,
+            counts: OnceLock::new(),
+            move_bits: Default::default(),
+        };
+        for x in 0..dims[0] {
+            for y in 0..dims[1] {
+                let row = grid.index([x, y, 0]);
+                grid.cells[row..row + dims[2]].fill(0);
+            }
+        }
+        Ok(grid)
+    }
+
+    pub fn ndim(&self) -> usize {
+        self.ndim
+    }
+
+    /// Logical shape, `[nx, ny, 1]` for a 2D grid.
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+
+    pub fn shape(&self) -> &[usize] {
+        &self.dims[..self.ndim]
+    }
+
+    pub fn cell_count(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    pub fn blocked_count(&self) -> usize {
+        self.blocked
+    }
+
+    /// Summed-area table of blocked cells (2D only), built on first use and kept with the grid.
+    pub fn obstacle_counts(&self) -> Option<&ObstacleCounts> {
+        (self.ndim == 2).then(|| self.counts.get_or_init(|| ObstacleCounts::build(self)))
+    }
+
+    /// Per-cell bit sets of legal 2D moves, built once by `build` for each corner rule and kept
+    /// with the grid (the search reads one byte per expansion instead of up to 16 cells).
+    pub fn move_bits(&self, corner_cutting: bool, build: impl FnOnce(&Self) -> Vec<u8>) -> &[u8] {
+        self.move_bits[usize::from(corner_cutting)].get_or_init(|| build(self))
+    }
+
+    /// Padding added before each axis (1 on x and y, 1 on z for 3D grids).
+    pub fn pad(&self) -> [usize; 3] {
+        self.pad
+    }
+
+    /// Padded shape of the stored array.
+    pub fn padded_dims(&self) -> [usize; 3] {
+        self.padded
+    }
+
+    /// Storage index of an in-bounds cell.
+    #[inline]
+    pub fn index(&self, p: [usize; 3]) -> usize {
+        ((p[0] + self.pad[0]) * self.padded[1] + p[1] + self.pad[1]) * self.padded[2]
+            + p[2]
+            + self.pad[2]
+    }
+
+    /// Storage index of a cell given in padded coordinates.
+    #[inline]
+    pub fn padded_index(&self, q: [u32; 3]) -> usize {
+        (q[0] as usize * self.padded[1] + q[1] as usize) * self.padded[2] + q[2] as usize
+    }
+
+    /// Signed storage offset of a move `delta`.
+    pub fn offset(&self, delta: [i32; 3]) -> isize {
+        (delta[0] as isize * self.padded[1] as isize + delta[1] as isize) * self.padded[2] as isize
+            + delta[2] as isize
+    }
+
+    /// Padded cell storage: 1 blocked, 0 free, border blocked.
+    #[inline]
+    pub fn cells(&self) -> &[u8] {
+        &self.cells
+    }
+
+    /// Whether a cell is blocked; anything outside the grid is.
+    #[inline]
+    pub fn is_blocked(&self, p: [i64; 3]) -> bool {
+        match self.checked(p) {
+            Some(q) => self.cells[self.index(q)] != 0,
+            None => true,
+        }
+    }
+
+    /// The cell as unsigned coordinates if it lies inside the grid.
+    #[inline]
+    pub fn checked(&self, p: [i64; 3]) -> Option<[usize; 3]> {
+        let ok = (0..3).all(|k| p[k] >= 0 && (p[k] as u64) < self.dims[k] as u64);
+        ok.then(|| [p[0] as usize, p[1] as usize, p[2] as usize])
+    }
+
+    /// Blocked flags in row-major order of the logical shape.
+    pub fn blocked_flags(&self) -> Vec<bool> {
+        let [nx, ny, nz] = self.dims;
+        let mut out = Vec::with_capacity(self.cell_count());
+        for x in 0..nx {
+            for y in 0..ny {
+                let row = self.index([x, y, 0]);
+                out.extend(self.cells[row..row + nz].iter().map(|&c| c != 0));
+            }
+        }
+        out
+    }
+
+    /// Parses a user coordinate named `what` into a free in-bounds cell.
+    pub fn free_cell(&self, what: &str, p: &[i64]) -> Result<[usize; 3]> {
+        if p.len() != self.ndim {
+            return Err(invalid!(
+                "{what}: expected {} coordinates for a {}D grid, got {}",
+                self.ndim,
+                self.ndim,
+                p.len()
+            ));
+        }
+        let mut full = [0i64; 3];
+        full[..p.len()].copy_from_slice(p);
+        let q = self.checked(full).ok_or_else(|| {
+            CoreError::OutOfBounds(format!(
+                "{what}: {p:?} is outside the grid of shape {:?} (each coordinate must be in 0..n)",
+                self.shape()
+            ))
+        })?;
+        if self.cells[self.index(q)] != 0 {
+            return Err(invalid!(
+                "{what}: cell {p:?} is blocked; it must be a free cell"
+            ));
+        }
+        Ok(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trips_flags_and_counts() {
+        let flags = vec![false, true, false, false, false, true];
+        let g = OccupancyGrid::from_blocked(&[2, 3], flags.clone()).unwrap();
+        assert_eq!(g.blocked_flags(), flags);
+        assert_eq!(g.blocked_count(), 2);
+        assert!(g.is_blocked([0, 1, 0]));
+        assert!(!g.is_blocked([1, 0, 0]));
+        assert!(g.is_blocked([-1, 0, 0]));
+        assert!(g.is_blocked([2, 0, 0]));
+    }
+
+    #[test]
+    fn rejects_bad_shapes() {
+        assert!(OccupancyGrid::empty(&[3]).is_err());
+        assert!(OccupancyGrid::empty(&[3, 0]).is_err());
+        assert!(OccupancyGrid::empty(&[2, 2, 2, 2]).is_err());
+    }
+
+    #[test]
+    fn free_cell_names_the_argument() {
+        let g = OccupancyGrid::from_blocked(&[2, 2], [false, true, false, false]).unwrap();
+        assert!(
+            matches!(g.free_cell("start", &[2, 0]), Err(CoreError::OutOfBounds(m)) if m.contains("start"))
+        );
+        assert!(
+            matches!(g.free_cell("goal", &[0, 1]), Err(CoreError::InvalidArgument(m)) if m.contains("blocked"))
+        );
+        assert!(g.free_cell("goal", &[0, 0, 0]).is_err());
+        assert_eq!(g.free_cell("goal", &[1, 1]).unwrap(), [1, 1, 0]);
+    }
+}

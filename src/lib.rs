@@ -1,0 +1,12 @@
+//! uavplan core: occupancy grids, the A* search with the paper's f(n) options, path
+//! post-processing and metrics. Nothing in here knows about Python except `py`, which is
+//! compiled only with the "python" feature.
+pub mod error;
+pub mod grid;
+pub mod path;
+pub mod search;
+
+#[cfg(feature = "python")]
+mod py;
+
+pub use error::CoreError;

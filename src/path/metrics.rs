@@ -1,0 +1,45 @@
+//! Path metrics of the paper's tables: path length and total turning angle.
+use nalgebra::Vector3;
+
+/// Euclidean length of a polyline (sum of segment lengths).
+pub fn path_length(points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| (Vector3::from(w[1]) - Vector3::from(w[0])).norm())
+        .sum()
+}
+
+/// Sum of absolute heading changes at interior vertices, in degrees (paper: "turning angle").
+/// Zero-length segments (repeated points) are skipped, so they add no turn.
+pub fn turning_angle_deg(points: &[[f64; 3]]) -> f64 {
+    let headings: Vec<Vector3<f64>> = points
+        .windows(2)
+        .map(|w| Vector3::from(w[1]) - Vector3::from(w[0]))
+        .filter(|d| d.norm() > 0.0)
+        .collect();
+    headings
+        .windows(2)
+        .map(|h| h[0].cross(&h[1]).norm().atan2(h[0].dot(&h[1])).to_degrees())
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn by_hand() {
+        let p = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [2.0, 2.0, 0.0],
+        ];
+        assert!((path_length(&p) - (2.0 + 2f64.sqrt())).abs() < 1e-12);
+        assert!((turning_angle_deg(&p) - 90.0).abs() < 1e-9);
+        assert_eq!(turning_angle_deg(&p[..2]), 0.0);
+        let back = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
+        assert!((turning_angle_deg(&back) - 180.0).abs() < 1e-9);
+    }
+}

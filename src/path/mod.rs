@@ -1,0 +1,2 @@
+//! Path-to-path post-processing and the metrics the paper reports.
+pub mod metrics;

@@ -1,0 +1,137 @@
+//! Argument extraction shared by the bindings: points, point lists, paths.
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyInt};
+
+/// Integer cell coordinates from any sequence of Python or NumPy integers.
+pub fn cell(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+    let items = sequence(what, obj)?;
+    items
+        .iter()
+        .map(|v| {
+            if v.is_instance_of::<PyBool>()
+                || v.is_instance_of::<PyFloat>()
+                || v.getattr("__index__").is_err()
+            {
+                return Err(PyTypeError::new_err(format!(
+                    "{what}: coordinates must be integers, got {} ({})",
+                    repr(v),
+                    type_name(v)
+                )));
+            }
+            let i = v.call_method0("__index__")?;
+            i.extract::<i64>().map_err(|_| {
+                PyIndexError::new_err(format!(
+                    "{what}: coordinate {} is outside any grid",
+                    repr(&i)
+                ))
+            })
+        })
+        .collect()
+}
+
+/// Real coordinates (a point in cell units) from any sequence of numbers.
+pub fn point(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let items = sequence(what, obj)?;
+    items
+        .iter()
+        .map(|v| {
+            if v.is_instance_of::<PyBool>()
+                || (!v.is_instance_of::<PyInt>() && v.getattr("__float__").is_err())
+            {
+                return Err(PyTypeError::new_err(format!(
+                    "{what}: coordinates must be real numbers, got {} ({})",
+                    repr(v),
+                    type_name(v)
+                )));
+            }
+            v.extract::<f64>().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "{what}: coordinate {} is not a real number",
+                    repr(v)
+                ))
+            })
+        })
+        .collect()
+}
+
+/// A list of cells (for astar_many's starts and goals).
+pub fn cells(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<i64>>> {
+    sequence(what, obj)?
+        .iter()
+        .enumerate()
+        .map(|(i, v)| cell(&format!("{what}[{i}]"), v))
+        .collect()
+}
+
+fn sequence<'py>(what: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if obj.is_instance_of::<pyo3::types::PyString>() || obj.getattr("__len__").is_err() {
+        return Err(PyTypeError::new_err(format!(
+            "{what}: expected a sequence of coordinates such as (x, y) or (x, y, z), got {}",
+            type_name(obj)
+        )));
+    }
+    obj.try_iter()
+        .map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{what}: expected a sequence of coordinates, got {}",
+                type_name(obj)
+            ))
+        })?
+        .collect()
+}
+
+/// Points of an (N, 2) or (N, 3) float64 array as 3D points (z = 0 in 2D).
+pub fn path_points(
+    what: &str,
+    arr: &PyReadonlyArray2<'_, f64>,
+) -> PyResult<(Vec<[f64; 3]>, usize)> {
+    let d = arr.shape()[1];
+    if d != 2 && d != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{what}: expected an (N, 2) or (N, 3) array, got shape {:?}",
+            arr.shape()
+        )));
+    }
+    let view = arr.as_array();
+    let pts: Vec<[f64; 3]> = view
+        .rows()
+        .into_iter()
+        .map(|r| [r[0], r[1], if d == 3 { r[2] } else { 0.0 }])
+        .collect();
+    if pts.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{what}: coordinates must be finite"
+        )));
+    }
+    Ok((pts, d))
+}
+
+/// An (N, d) int64 array of cells.
+pub fn cell_array<'py>(
+    py: Python<'py>,
+    path: &[[usize; 3]],
+    d: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<i64> = path
+        .iter()
+        .flat_map(|p| p[..d].iter().map(|&v| v as i64))
+        .collect();
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape([path.len(), d])?
+        .into_any())
+}
+
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+fn repr(v: &Bound<'_, PyAny>) -> String {
+    v.repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into())
+}

@@ -1,0 +1,46 @@
+//! Bindings of the geometric queries: line of sight, path metrics, distance transform.
+use super::convert::{path_points, point};
+use super::grid::PyOccupancyGrid;
+use crate::grid::{distance, line_of_sight::check_point};
+use crate::path::metrics;
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use pyo3::prelude::*;
+
+#[pyfunction]
+#[pyo3(signature = (grid, a, b, corner_cutting=false))]
+pub fn line_of_sight(
+    grid: &Bound<'_, PyAny>,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+    corner_cutting: bool,
+) -> PyResult<bool> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &g.get().grid;
+    let pa = check_point(g, "a", &point("a", a)?)?;
+    let pb = check_point(g, "b", &point("b", b)?)?;
+    Ok(crate::grid::line_of_sight(g, pa, pb, corner_cutting))
+}
+
+#[pyfunction]
+pub fn path_length(path: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
+    Ok(metrics::path_length(&path_points("path", &path)?.0))
+}
+
+#[pyfunction]
+pub fn turning_angle(path: PyReadonlyArray2<'_, f64>) -> PyResult<f64> {
+    Ok(metrics::turning_angle_deg(&path_points("path", &path)?.0))
+}
+
+/// Squared Euclidean distance from every cell to the nearest blocked cell, shaped like the grid.
+#[pyfunction]
+pub fn squared_distance_to_obstacles<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let inner = g.get().grid.clone();
+    let d = py.detach(move || distance::squared_distance_to_obstacles(&inner));
+    Ok(PyArray1::from_vec(py, d)
+        .reshape(g.get().grid.shape().to_vec())?
+        .into_any())
+}

@@ -1,0 +1,34 @@
+//! The binding layer, the only code that knows about Python: extract and validate arguments,
+//! release the interpreter around the core, convert results into NumPy arrays.
+mod convert;
+mod geometry;
+mod grid;
+mod search;
+
+use crate::error::CoreError;
+use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::prelude::*;
+
+impl From<CoreError> for PyErr {
+    fn from(e: CoreError) -> PyErr {
+        match e {
+            CoreError::InvalidArgument(m) => PyValueError::new_err(m),
+            CoreError::OutOfBounds(m) => PyIndexError::new_err(m),
+        }
+    }
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<grid::PyOccupancyGrid>()?;
+    m.add_function(wrap_pyfunction!(search::search, m)?)?;
+    m.add_function(wrap_pyfunction!(search::search_many, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::line_of_sight, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::path_length, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::turning_angle, m)?)?;
+    m.add_function(wrap_pyfunction!(
+        geometry::squared_distance_to_obstacles,
+        m
+    )?)?;
+    Ok(())
+}

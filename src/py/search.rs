@@ -1,0 +1,198 @@
+//! Bindings of the A* search: one query, or many in parallel, with the interpreter released.
+use super::convert::{cell, cell_array, cells};
+use super::grid::PyOccupancyGrid;
+use crate::path::metrics;
+use crate::search::{
+    self as planner, Heuristic, Neighborhood, SearchOptions, SearchOutcome, Weighting,
+};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// The search options as Python passes them; `weighting` names the f(n) formula.
+#[allow(clippy::too_many_arguments)]
+fn options(
+    heuristic: &str,
+    weighting: &str,
+    weight: f64,
+    obstacle_factor: bool,
+    dynamic_weight: bool,
+    w_max: f64,
+    w_min: f64,
+    max_iterations: Option<u64>,
+    corner_cutting: bool,
+    max_expansions: Option<i64>,
+    neighborhood: &str,
+) -> PyResult<SearchOptions> {
+    let weighting = match weighting {
+        "constant" => Weighting::Constant(weight),
+        "obstacle_ratio" => Weighting::ObstacleRatio { obstacle_factor, dynamic_weight },
+        "distance_ratio" => Weighting::DistanceRatio { dynamic_weight },
+        "adaptive" => Weighting::Adaptive {
+            w_max,
+            w_min,
+            max_iterations: max_iterations
+                .ok_or_else(|| PyValueError::new_err("max_iterations: the adaptive weight needs a positive integer"))?,
+        },
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "weighting: unknown name {other:?}; accepted: constant, obstacle_ratio, distance_ratio, adaptive"
+            )))
+        }
+    };
+    let neighborhood = match neighborhood {
+        "full" => Neighborhood::Full,
+        "five" => Neighborhood::FiveDirection { strict: false },
+        "five_strict" => Neighborhood::FiveDirection { strict: true },
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "neighborhood: unknown name {other:?}; accepted: full, five, five_strict"
+            )))
+        }
+    };
+    let max_expansions = match max_expansions {
+        Some(n) if n <= 0 => {
+            return Err(PyValueError::new_err(format!(
+                "max_expansions: must be a positive integer or None, got {n}"
+            )))
+        }
+        n => n.map(|v| v as u64),
+    };
+    Ok(SearchOptions {
+        heuristic: heuristic.parse::<Heuristic>()?,
+        weighting,
+        corner_cutting,
+        max_expansions,
+        neighborhood,
+    })
+}
+
+/// (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
+fn outcome<'py>(py: Python<'py>, o: SearchOutcome, d: usize) -> PyResult<Bound<'py, PyTuple>> {
+    let pts: Vec<[f64; 3]> = o.path.iter().map(|p| p.map(|v| v as f64)).collect();
+    let path = cell_array(py, &o.path, d)?;
+    (
+        o.status.as_str(),
+        path,
+        o.cost,
+        o.expanded,
+        o.generated,
+        o.elapsed_s,
+        metrics::path_length(&pts),
+        metrics::turning_angle_deg(&pts),
+        o.fallback_used,
+        o.memory_bytes,
+    )
+        .into_pyobject(py)
+}
+
+#[pyfunction]
+#[pyo3(signature = (grid, start, goal, *, heuristic="octile", weighting="constant", weight=1.0,
+    obstacle_factor=true, dynamic_weight=true, w_max=2.0, w_min=1.0, max_iterations=None,
+    corner_cutting=false, max_expansions=None, neighborhood="full"))]
+#[allow(clippy::too_many_arguments)]
+pub fn search<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    start: &Bound<'py, PyAny>,
+    goal: &Bound<'py, PyAny>,
+    heuristic: &str,
+    weighting: &str,
+    weight: f64,
+    obstacle_factor: bool,
+    dynamic_weight: bool,
+    w_max: f64,
+    w_min: f64,
+    max_iterations: Option<u64>,
+    corner_cutting: bool,
+    max_expansions: Option<i64>,
+    neighborhood: &str,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let (s, t) = (cell("start", start)?, cell("goal", goal)?);
+    let opts = options(
+        heuristic,
+        weighting,
+        weight,
+        obstacle_factor,
+        dynamic_weight,
+        w_max,
+        w_min,
+        max_iterations,
+        corner_cutting,
+        max_expansions,
+        neighborhood,
+    )?;
+    let inner = g.get();
+    let (grid, pool) = (&*inner.grid, &*inner.pool);
+    let out = py.detach(|| pool.with(|ws| planner::astar(grid, &s, &t, &opts, ws)))?;
+    outcome(py, out, grid.ndim())
+}
+
+#[pyfunction]
+#[pyo3(signature = (grid, starts, goals, *, heuristic="octile", weighting="constant", weight=1.0,
+    obstacle_factor=true, dynamic_weight=true, w_max=2.0, w_min=1.0, max_iterations=None,
+    corner_cutting=false, max_expansions=None, neighborhood="full"))]
+#[allow(clippy::too_many_arguments)]
+pub fn search_many<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    starts: &Bound<'py, PyAny>,
+    goals: &Bound<'py, PyAny>,
+    heuristic: &str,
+    weighting: &str,
+    weight: f64,
+    obstacle_factor: bool,
+    dynamic_weight: bool,
+    w_max: f64,
+    w_min: f64,
+    max_iterations: Option<u64>,
+    corner_cutting: bool,
+    max_expansions: Option<i64>,
+    neighborhood: &str,
+) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
+    if s.len() != t.len() {
+        return Err(PyValueError::new_err(format!(
+            "starts, goals: must have the same length, got {} starts and {} goals",
+            s.len(),
+            t.len()
+        )));
+    }
+    let opts = options(
+        heuristic,
+        weighting,
+        weight,
+        obstacle_factor,
+        dynamic_weight,
+        w_max,
+        w_min,
+        max_iterations,
+        corner_cutting,
+        max_expansions,
+        neighborhood,
+    )?;
+    let inner = g.get();
+    let (grid, pool) = (&*inner.grid, &*inner.pool);
+    let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
+    let results = py.detach(|| planner::astar_many(grid, &queries, &opts, pool));
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| match r {
+            Ok(o) => outcome(py, o, grid.ndim()),
+            Err(e) => {
+                let err: PyErr = e.into();
+                let msg = format!("query {i}: {}", err.value(py));
+                Err(
+                    if err.is_instance_of::<pyo3::exceptions::PyIndexError>(py) {
+                        pyo3::exceptions::PyIndexError::new_err(msg)
+                    } else {
+                        PyValueError::new_err(msg)
+                    },
+                )
+            }
+        })
+        .collect()
+}

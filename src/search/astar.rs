@@ -1,0 +1,527 @@
+//! A* on an occupancy grid (paper: f(n) = g(n) + h(n) and its weighted variants), 2D and 3D.
+use super::heuristic::Heuristic;
+use super::neighborhood::{
+    five_direction_mask, goal_angle, legal_moves, move_table, moves, Move, Neighborhood,
+};
+use super::open_list::{Keyed, OpenList};
+use super::weighting::{WeightPlan, Weighting};
+use super::workspace::{NodeStore, Store, Workspace, WorkspacePool, NO_PARENT};
+use crate::error::Result;
+use crate::grid::OccupancyGrid;
+use crate::invalid;
+use rayon::prelude::*;
+use std::cmp::Ordering;
+use std::time::Instant;
+
+/// Options of a search; `Default` is optimal octile A* without corner cutting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    pub heuristic: Heuristic,
+    pub weighting: Weighting,
+    pub corner_cutting: bool,
+    pub max_expansions: Option<u64>,
+    pub neighborhood: Neighborhood,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            heuristic: Heuristic::Octile,
+            weighting: Weighting::Constant(1.0),
+            corner_cutting: false,
+            max_expansions: None,
+            neighborhood: Neighborhood::Full,
+        }
+    }
+}
+
+impl SearchOptions {
+    pub fn validate(&self, grid: &OccupancyGrid) -> Result<()> {
+        self.weighting.validate()?;
+        if self.max_expansions == Some(0) {
+            return Err(invalid!(
+                "max_expansions: must be a positive integer or None, got 0"
+            ));
+        }
+        if matches!(self.neighborhood, Neighborhood::FiveDirection { .. }) && grid.ndim() != 2 {
+            return Err(invalid!(
+                "neighborhood: the five-direction rule is defined for 2D grids only"
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// How a search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchStatus {
+    Found,
+    NoPath,
+    BudgetExhausted,
+}
+
+impl SearchStatus {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SearchStatus::Found => "found",
+            SearchStatus::NoPath => "no_path",
+            SearchStatus::BudgetExhausted => "budget_exhausted",
+        }
+    }
+}
+
+/// What a search returns. `path` holds cells (z = 0 in 2D), start to goal, empty unless found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchOutcome {
+    pub status: SearchStatus,
+    pub path: Vec<[usize; 3]>,
+    pub cost: f64,
+    pub expanded: u64,
+    pub generated: u64,
+    pub elapsed_s: f64,
+    /// The five-direction search failed and the full neighbourhood found the result.
+    pub fallback_used: bool,
+    /// Bytes of search memory the query used.
+    pub memory_bytes: usize,
+}
+
+/// An open-list entry; the heap pops the lowest f, then the highest g. Both are kept as
+/// integer bit patterns (f, g >= 0 order like their bits) so comparisons are cheap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct OpenEntry {
+    f_bits: u64,
+    g_rank: u64,
+    q: [u32; 3],
+}
+
+impl OpenEntry {
+    #[inline]
+    fn new(f: f64, g: f64, q: [u32; 3]) -> Self {
+        Self {
+            f_bits: f.to_bits(),
+            g_rank: u64::MAX - g.to_bits(),
+            q,
+        }
+    }
+
+    #[inline]
+    fn g(&self) -> f64 {
+        f64::from_bits(u64::MAX - self.g_rank)
+    }
+}
+
+impl Ord for OpenEntry {
+    #[inline]
+    fn cmp(&self, other: &Self) -> Ordering {
+        (other.f_bits, other.g_rank).cmp(&(self.f_bits, self.g_rank))
+    }
+}
+impl Keyed for OpenEntry {
+    #[inline]
+    fn key(&self) -> f64 {
+        f64::from_bits(self.f_bits)
+    }
+}
+impl PartialOrd for OpenEntry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// Plans from `start` to `goal` (cell coordinates, `ndim` of them). Validates its input and
+/// returns an error rather than panicking; "no path" is a status.
+pub fn astar(
+    grid: &OccupancyGrid,
+    start: &[i64],
+    goal: &[i64],
+    options: &SearchOptions,
+    ws: &mut Workspace,
+) -> Result<SearchOutcome> {
+    let clock = Instant::now();
+    options.validate(grid)?;
+    let s = grid.free_cell("start", start)?;
+    let g = grid.free_cell("goal", goal)?;
+    let plan = options.weighting.plan(grid, s, g)?;
+    let budget = match (options.max_expansions, plan.budget()) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    };
+    let mv = moves(grid, options.corner_cutting);
+    let mut query = Query {
+        grid,
+        start: s,
+        goal: g,
+        heuristic: options.heuristic,
+        plan,
+        moves: &mv,
+        corner_cutting: options.corner_cutting,
+        five_direction: matches!(options.neighborhood, Neighborhood::FiveDirection { .. }),
+        budget,
+    };
+    let mut out = search(&query, ws);
+    if out.status == SearchStatus::NoPath
+        && options.neighborhood == (Neighborhood::FiveDirection { strict: false })
+    {
+        query.five_direction = false;
+        query.budget = budget.map(|b| b.saturating_sub(out.expanded).max(1));
+        let full = search(&query, ws);
+        out = SearchOutcome {
+            expanded: out.expanded + full.expanded,
+            generated: out.generated + full.generated,
+            fallback_used: true,
+            memory_bytes: out.memory_bytes.max(full.memory_bytes),
+            ..full
+        };
+    }
+    out.elapsed_s = clock.elapsed().as_secs_f64();
+    Ok(out)
+}
+
+/// Runs many queries in parallel on all cores; each result is that query's own `Result`.
+pub fn astar_many(
+    grid: &OccupancyGrid,
+    queries: &[(Vec<i64>, Vec<i64>)],
+    options: &SearchOptions,
+    pool: &WorkspacePool,
+) -> Vec<Result<SearchOutcome>> {
+    queries
+        .par_iter()
+        .map(|(s, g)| pool.with(|ws| astar(grid, s, g, options, ws)))
+        .collect()
+}
+
+/// One search run: everything fixed for the query.
+struct Query<'a> {
+    grid: &'a OccupancyGrid,
+    start: [usize; 3],
+    goal: [usize; 3],
+    heuristic: Heuristic,
+    plan: WeightPlan,
+    moves: &'a [Move],
+    corner_cutting: bool,
+    five_direction: bool,
+    budget: Option<u64>,
+}
+
+fn search(query: &Query<'_>, ws: &mut Workspace) -> SearchOutcome {
+    let (store, open) = ws.prepare(query.grid);
+    match (store, query.grid.ndim() == 3) {
+        (Store::Dense(nodes), false) => run::<_, false>(query, nodes, open),
+        (Store::Dense(nodes), true) => run::<_, true>(query, nodes, open),
+        (Store::Bricks(nodes), _) => run::<_, true>(query, nodes, open),
+    }
+}
+
+/// The search loop, specialised for 2D (`THREE = false`: z is constant, 2D distances).
+fn run<S: NodeStore, const THREE: bool>(
+    query: &Query<'_>,
+    nodes: &mut S,
+    open: &mut OpenList<OpenEntry>,
+) -> SearchOutcome {
+    let Query {
+        grid,
+        start,
+        goal,
+        heuristic,
+        plan,
+        moves,
+        ..
+    } = *query;
+    let pad = grid.pad();
+    let to_padded = |p: [usize; 3]| -> [u32; 3] { std::array::from_fn(|k| (p[k] + pad[k]) as u32) };
+    let (sq, gq) = (to_padded(start), to_padded(goal));
+    let goal_f = gq.map(f64::from);
+    let cells = grid.cells();
+    let table =
+        (grid.ndim() == 2).then(|| grid.move_bits(query.corner_cutting, |g| move_table(g, moves)));
+    let budget = query.budget.unwrap_or(u64::MAX);
+    let (mut expanded, mut generated) = (0u64, 1u64);
+    let mut status = SearchStatus::NoPath;
+
+    let start_idx = grid.padded_index(sq);
+    nodes.node(start_idx, sq).g = 0.0;
+    open.reset(heuristic.estimate(std::array::from_fn(|k| {
+        (f64::from(sq[k]) - goal_f[k]).abs()
+    })));
+    open.push(OpenEntry::new(0.0, 0.0, sq));
+    while let Some(entry) = open.pop() {
+        let (gcur, q) = (entry.g(), entry.q);
+        let here = grid.padded_index(q);
+        let node = nodes.node(here, q);
+        if node.closed {
+            continue;
+        }
+        node.closed = true;
+        expanded += 1;
+        if q == gq {
+            status = SearchStatus::Found;
+            break;
+        }
+        if expanded >= budget {
+            status = SearchStatus::BudgetExhausted;
+            break;
+        }
+        let mut bits = match table {
+            Some(t) => u32::from(t[here]),
+            None => legal_moves(cells, here, moves),
+        };
+        if query.five_direction {
+            let alpha = goal_angle(goal_f[0] - f64::from(q[0]), goal_f[1] - f64::from(q[1]));
+            bits &= u32::from(five_direction_mask(alpha));
+        }
+        while bits != 0 {
+            let dir = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let m = &moves[dir];
+            let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
+            let ng = gcur + m.cost;
+            let n = nodes.node(here.wrapping_add_signed(m.offset), nq);
+            if n.closed || ng >= n.g {
+                continue;
+            }
+            n.g = ng;
+            n.parent = dir as u8;
+            let dz = if THREE {
+                (f64::from(nq[2]) - goal_f[2]).abs()
+            } else {
+                0.0
+            };
+            let d = [
+                (f64::from(nq[0]) - goal_f[0]).abs(),
+                (f64::from(nq[1]) - goal_f[1]).abs(),
+                dz,
+            ];
+            let w = plan.weight(
+                || (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+                expanded,
+            );
+            let h = if THREE {
+                heuristic.estimate(d)
+            } else {
+                heuristic.estimate_2d(d[0], d[1])
+            };
+            open.push(OpenEntry::new(ng + w * h, ng, nq));
+            generated += 1;
+        }
+    }
+
+    let memory_bytes = nodes.bytes() + open.capacity_bytes();
+    let (path, cost) = if status == SearchStatus::Found {
+        let mut q = gq;
+        let cost = nodes.node(grid.padded_index(q), q).g;
+        let mut path = vec![goal];
+        loop {
+            let parent = nodes.node(grid.padded_index(q), q).parent;
+            if parent == NO_PARENT {
+                break;
+            }
+            let d = moves[parent as usize].delta;
+            q = std::array::from_fn(|k| q[k].wrapping_add_signed(-d[k]));
+            path.push(std::array::from_fn(|k| (q[k] as usize) - pad[k]));
+        }
+        path.reverse();
+        (path, cost)
+    } else {
+        (Vec::new(), f64::INFINITY)
+    };
+    SearchOutcome {
+        status,
+        path,
+        cost,
+        expanded,
+        generated,
+        elapsed_s: 0.0,
+        fallback_used: false,
+        memory_bytes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(grid: &OccupancyGrid, s: &[i64], g: &[i64], o: SearchOptions) -> SearchOutcome {
+        astar(grid, s, g, &o, &mut Workspace::default()).unwrap()
+    }
+
+    /// Reference Dijkstra over an explicit edge list (independent of the search's move table).
+    fn dijkstra(grid: &OccupancyGrid, s: [i64; 3], g: [i64; 3], corner_cutting: bool) -> f64 {
+        let dims = grid.dims();
+        let three = grid.ndim() == 3;
+        let id = |p: [i64; 3]| ((p[0] * dims[1] as i64 + p[1]) * dims[2] as i64 + p[2]) as usize;
+        let mut dist = vec![f64::INFINITY; grid.cell_count()];
+        let mut done = vec![false; grid.cell_count()];
+        dist[id(s)] = 0.0;
+        loop {
+            let Some(u) = (0..dist.len())
+                .filter(|&i| !done[i] && dist[i].is_finite())
+                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+            else {
+                break;
+            };
+            done[u] = true;
+            let p = [
+                (u / (dims[1] * dims[2])) as i64,
+                ((u / dims[2]) % dims[1]) as i64,
+                (u % dims[2]) as i64,
+            ];
+            for dx in -1i64..=1 {
+                for dy in -1i64..=1 {
+                    for dz in if three { -1i64..=1 } else { 0..=0 } {
+                        let d = [dx, dy, dz];
+                        if d == [0, 0, 0] {
+                            continue;
+                        }
+                        let t = [p[0] + dx, p[1] + dy, p[2] + dz];
+                        if grid.is_blocked(t) {
+                            continue;
+                        }
+                        let legal = corner_cutting
+                            || (0..8).all(|m: i64| {
+                                let c = [
+                                    p[0] + dx * (m & 1),
+                                    p[1] + dy * (m >> 1 & 1),
+                                    p[2] + dz * (m >> 2 & 1),
+                                ];
+                                !grid.is_blocked(c)
+                            });
+                        if legal {
+                            let c = (d.iter().map(|v| v * v).sum::<i64>() as f64).sqrt();
+                            let v = id(t);
+                            dist[v] = dist[v].min(dist[u] + c);
+                        }
+                    }
+                }
+            }
+        }
+        dist[id(g)]
+    }
+
+    fn random_grid(shape: &[usize], density: u64, seed: u64) -> OccupancyGrid {
+        let mut x = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407)
+            | 1;
+        let n: usize = shape.iter().product();
+        let flags = (0..n).map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % 100 < density
+        });
+        OccupancyGrid::from_blocked(shape, flags.collect::<Vec<_>>()).unwrap()
+    }
+
+    #[test]
+    fn optimal_costs_equal_reference_dijkstra() {
+        for seed in 0..40u64 {
+            let three = seed % 2 == 1;
+            let shape: Vec<usize> = if three { vec![6, 5, 4] } else { vec![12, 9] };
+            let grid = random_grid(&shape, 25, seed);
+            let free: Vec<[i64; 3]> = (0..grid.cell_count())
+                .map(|i| {
+                    let d = grid.dims();
+                    [
+                        (i / (d[1] * d[2])) as i64,
+                        ((i / d[2]) % d[1]) as i64,
+                        (i % d[2]) as i64,
+                    ]
+                })
+                .filter(|&p| !grid.is_blocked(p))
+                .collect();
+            if free.len() < 2 {
+                continue;
+            }
+            let (s, g) = (free[0], free[free.len() - 1]);
+            let nd = grid.ndim();
+            for cc in [false, true] {
+                let want = dijkstra(&grid, s, g, cc);
+                let o = SearchOptions {
+                    corner_cutting: cc,
+                    ..Default::default()
+                };
+                let got = run(&grid, &s[..nd], &g[..nd], o);
+                if want.is_finite() {
+                    assert_eq!(got.status, SearchStatus::Found);
+                    assert!(
+                        (got.cost - want).abs() < 1e-9,
+                        "seed {seed} cc {cc}: {} vs {want}",
+                        got.cost
+                    );
+                    assert_eq!(got.path.first().map(|p| p.map(|v| v as i64)), Some(s));
+                } else {
+                    assert_eq!(got.status, SearchStatus::NoPath);
+                    assert!(got.path.is_empty());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn start_equals_goal_and_budget() {
+        let grid = OccupancyGrid::empty(&[10, 10]).unwrap();
+        let r = run(&grid, &[3, 3], &[3, 3], SearchOptions::default());
+        assert_eq!(
+            (r.status, r.cost, r.path.len()),
+            (SearchStatus::Found, 0.0, 1)
+        );
+        let o = SearchOptions {
+            max_expansions: Some(3),
+            heuristic: Heuristic::Zero,
+            ..Default::default()
+        };
+        let r = run(&grid, &[0, 0], &[9, 9], o);
+        assert_eq!((r.status, r.expanded), (SearchStatus::BudgetExhausted, 3));
+    }
+
+    #[test]
+    fn five_direction_falls_back_in_a_u_trap() {
+        // A U open to the west around the start; the goal lies east behind the U's bottom.
+        let mut flags = vec![false; 15 * 15];
+        for y in 4..=10 {
+            flags[9 * 15 + y] = true;
+        }
+        for x in 4..=9 {
+            flags[x * 15 + 4] = true;
+            flags[x * 15 + 10] = true;
+        }
+        let grid = OccupancyGrid::from_blocked(&[15, 15], flags).unwrap();
+        let strict = SearchOptions {
+            neighborhood: Neighborhood::FiveDirection { strict: true },
+            ..Default::default()
+        };
+        let r = run(&grid, &[7, 7], &[13, 7], strict);
+        assert_eq!(r.status, SearchStatus::NoPath);
+        let lenient = SearchOptions {
+            neighborhood: Neighborhood::FiveDirection { strict: false },
+            ..Default::default()
+        };
+        let r = run(&grid, &[7, 7], &[13, 7], lenient);
+        assert_eq!(r.status, SearchStatus::Found);
+        assert!(r.fallback_used);
+    }
+
+    #[test]
+    fn rejects_bad_options() {
+        let grid = OccupancyGrid::empty(&[4, 4, 4]).unwrap();
+        let mut ws = Workspace::default();
+        let five = SearchOptions {
+            neighborhood: Neighborhood::FiveDirection { strict: true },
+            ..Default::default()
+        };
+        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &five, &mut ws).is_err());
+        let zero = SearchOptions {
+            max_expansions: Some(0),
+            ..Default::default()
+        };
+        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &zero, &mut ws).is_err());
+        assert!(astar(
+            &grid,
+            &[0, 0],
+            &[1, 1, 1],
+            &SearchOptions::default(),
+            &mut ws
+        )
+        .is_err());
+    }
+}
