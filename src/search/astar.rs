@@ -1,7 +1,7 @@
 //! A* on an occupancy grid (paper: f(n) = g(n) + h(n) and its weighted variants), 2D and 3D.
 use super::heuristic::Heuristic;
 use super::neighborhood::{
-    five_direction_mask, goal_angle, legal_moves, move_table, moves, Move, Neighborhood,
+    five_direction_mask, goal_angle, move_table, moves, MoveSet, Neighborhood,
 };
 use super::open_list::{Keyed, OpenList};
 use super::weighting::{WeightPlan, Weighting};
@@ -197,7 +197,7 @@ struct Query<'a> {
     goal: [usize; 3],
     heuristic: Heuristic,
     plan: WeightPlan,
-    moves: &'a [Move],
+    moves: &'a MoveSet,
     corner_cutting: bool,
     five_direction: bool,
     budget: Option<u64>,
@@ -263,7 +263,7 @@ fn run<S: NodeStore, const THREE: bool>(
         }
         let mut bits = match table {
             Some(t) => u32::from(t[here]),
-            None => legal_moves(cells, here, moves),
+            None => moves.legal(cells, here),
         };
         if query.five_direction {
             let alpha = goal_angle(goal_f[0] - f64::from(q[0]), goal_f[1] - f64::from(q[1]));
@@ -272,7 +272,7 @@ fn run<S: NodeStore, const THREE: bool>(
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let m = &moves[dir];
+            let m = &moves.moves[dir];
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
             let ng = gcur + m.cost;
             let n = nodes.node(here.wrapping_add_signed(m.offset), nq);
@@ -315,7 +315,7 @@ fn run<S: NodeStore, const THREE: bool>(
             if parent == NO_PARENT {
                 break;
             }
-            let d = moves[parent as usize].delta;
+            let d = moves.moves[parent as usize].delta;
             q = std::array::from_fn(|k| q[k].wrapping_add_signed(-d[k]));
             path.push(std::array::from_fn(|k| (q[k] as usize) - pad[k]));
         }

@@ -14,15 +14,22 @@ pub enum Neighborhood {
     FiveDirection { strict: bool },
 }
 
-/// One move: its displacement, cost, storage offset, and the storage offsets of the cells of
-/// its bounding box that must be free when corners may not be cut.
+/// One move: its displacement, cost, storage offset, and the cells of the 3x3(x3) neighbourhood
+/// that must be free for it (`need`, one bit per cell): the target, plus, when corners may not
+/// be cut, every other cell of the move's bounding box.
 #[derive(Debug, Clone, Copy)]
 pub struct Move {
     pub delta: [i32; 3],
     pub cost: f64,
     pub offset: isize,
-    pub guards: [isize; 6],
-    pub guard_count: usize,
+    pub need: u32,
+}
+
+/// The moves of a grid and the storage offsets of its neighbourhood cells.
+#[derive(Debug, Clone)]
+pub struct MoveSet {
+    pub moves: Vec<Move>,
+    around: Vec<(u32, isize)>,
 }
 
 /// The paper's 2D numbering O1..O8 (Table 1), row by row with O2 = +y (north).
@@ -40,11 +47,14 @@ pub const PAPER_DIRECTIONS: [[i32; 2]; 8] = [
 /// Table 1's directions (as indices into `PAPER_DIRECTIONS`) in clockwise order from O2.
 const CLOCKWISE: [usize; 8] = [1, 2, 4, 7, 6, 5, 3, 0];
 
+/// Bit of the neighbourhood cell at displacement `d` in the occupancy word.
+fn neighbour_bit(d: [i32; 3]) -> u32 {
+    ((d[0] + 1) * 9 + (d[1] + 1) * 3 + (d[2] + 1)) as u32
+}
+
 /// The moves of a grid: in 2D in the order O1..O8, in 3D all 26 displacements.
-pub fn moves(grid: &OccupancyGrid, corner_cutting: bool) -> Vec<Move> {
-    let deltas: Vec<[i32; 3]> = if grid.ndim() == 2 {
-        PAPER_DIRECTIONS.iter().map(|d| [d[0], d[1], 0]).collect()
-    } else {
+pub fn moves(grid: &OccupancyGrid, corner_cutting: bool) -> MoveSet {
+    let deltas: Vec<[i32; 3]> = if grid.ndim() == 3 {
         let mut v = Vec::with_capacity(26);
         for dx in -1..=1 {
             for dy in -1..=1 {
@@ -56,31 +66,24 @@ pub fn moves(grid: &OccupancyGrid, corner_cutting: bool) -> Vec<Move> {
             }
         }
         v
+    } else {
+        PAPER_DIRECTIONS.iter().map(|d| [d[0], d[1], 0]).collect()
     };
-    deltas
-        .into_iter()
-        .map(|delta| {
-            let axes = delta.iter().filter(|&&c| c != 0).count();
-            let mut guards = [0isize; 6];
-            let mut guard_count = 0;
-            if !corner_cutting && axes > 1 {
-                // Every proper, non-empty sub-displacement of a diagonal: its bounding box.
-                for mask in 1..7u8 {
+    let moves = deltas
+        .iter()
+        .map(|&delta| {
+            let mut need = 1 << neighbour_bit(delta);
+            if !corner_cutting {
+                // Every non-empty sub-displacement of the move: its bounding box.
+                for mask in 1..8u8 {
                     let sub: [i32; 3] =
                         std::array::from_fn(|k| if mask >> k & 1 == 1 { delta[k] } else { 0 });
-                    if sub != [0, 0, 0]
-                        && sub != delta
-                        && (0..3).all(|k| sub[k] == 0 || sub[k] == delta[k])
-                    {
-                        let o = grid.offset(sub);
-                        if !guards[..guard_count].contains(&o) {
-                            guards[guard_count] = o;
-                            guard_count += 1;
-                        }
+                    if sub != [0, 0, 0] {
+                        need |= 1 << neighbour_bit(sub);
                     }
                 }
             }
-            let cost = match axes {
+            let cost = match delta.iter().filter(|&&c| c != 0).count() {
                 1 => 1.0,
                 2 => SQRT_2,
                 _ => 3f64.sqrt(),
@@ -89,27 +92,33 @@ pub fn moves(grid: &OccupancyGrid, corner_cutting: bool) -> Vec<Move> {
                 delta,
                 cost,
                 offset: grid.offset(delta),
-                guards,
-                guard_count,
+                need,
             }
         })
-        .collect()
-}
-
-/// Bit set of the moves legal from the cell at storage index `here`: target free and, when the
-/// moves carry guards, every cell of the bounding box free.
-#[inline]
-pub fn legal_moves(cells: &[u8], here: usize, moves: &[Move]) -> u32 {
-    let free = |o: isize| cells[here.wrapping_add_signed(o)] == 0;
-    moves
+        .collect();
+    let around = deltas
         .iter()
-        .enumerate()
-        .filter(|(_, m)| free(m.offset) && m.guards[..m.guard_count].iter().all(|&o| free(o)))
-        .fold(0u32, |bits, (i, _)| bits | 1 << i)
+        .map(|&d| (neighbour_bit(d), grid.offset(d)))
+        .collect();
+    MoveSet { moves, around }
 }
 
-/// `legal_moves` for every stored cell of a 2D grid (border cells get 0).
-pub fn move_table(grid: &OccupancyGrid, moves: &[Move]) -> Vec<u8> {
+impl MoveSet {
+    /// Bit set of the moves legal from the cell at storage index `here`: one read of each
+    /// neighbourhood cell, then one mask test per move.
+    #[inline]
+    pub fn legal(&self, cells: &[u8], here: usize) -> u32 {
+        let occupied = self.around.iter().fold(0u32, |occ, &(bit, off)| {
+            occ | u32::from(cells[here.wrapping_add_signed(off)]) << bit
+        });
+        self.moves.iter().enumerate().fold(0u32, |bits, (i, m)| {
+            bits | u32::from(occupied & m.need == 0) << i
+        })
+    }
+}
+
+/// `MoveSet::legal` for every stored cell of a 2D grid (border cells get 0).
+pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Vec<u8> {
     let cells = grid.cells();
     let [px, py, _] = grid.padded_dims();
     let mut table = vec![0u8; cells.len()];
@@ -117,7 +126,7 @@ pub fn move_table(grid: &OccupancyGrid, moves: &[Move]) -> Vec<u8> {
         for y in 1..py - 1 {
             let i = x * py + y;
             if cells[i] == 0 {
-                table[i] = legal_moves(cells, i, moves) as u8;
+                table[i] = moves.legal(cells, i) as u8;
             }
         }
     }
@@ -182,22 +191,23 @@ mod tests {
     #[test]
     fn guards_are_bounding_boxes() {
         let g2 = OccupancyGrid::empty(&[4, 4]).unwrap();
-        let m = moves(&g2, false);
+        let guards = |m: &Move| m.need.count_ones() - 1;
+        let m = moves(&g2, false).moves;
         assert_eq!(m.len(), 8);
         assert_eq!(
-            m.iter().map(|m| m.guard_count).collect::<Vec<_>>(),
+            m.iter().map(guards).collect::<Vec<_>>(),
             vec![2, 0, 2, 0, 0, 2, 0, 2]
         );
         let g3 = OccupancyGrid::empty(&[4, 4, 4]).unwrap();
-        let m3 = moves(&g3, false);
+        let m3 = moves(&g3, false).moves;
         assert_eq!(m3.len(), 26);
         let by_axes = |n: usize| {
             m3.iter()
                 .filter(move |m| m.delta.iter().filter(|&&c| c != 0).count() == n)
         };
-        assert!(by_axes(1).all(|m| m.guard_count == 0));
-        assert!(by_axes(2).all(|m| m.guard_count == 2));
-        assert!(by_axes(3).all(|m| m.guard_count == 6));
-        assert!(moves(&g3, true).iter().all(|m| m.guard_count == 0));
+        assert!(by_axes(1).all(|m| guards(m) == 0));
+        assert!(by_axes(2).all(|m| guards(m) == 2));
+        assert!(by_axes(3).all(|m| guards(m) == 6));
+        assert!(moves(&g3, true).moves.iter().all(|m| guards(m) == 0));
     }
 }

@@ -1,0 +1,63 @@
+"""Type stubs of the Rust core (uavplan._core). Hand-written; keep in sync with src/py/."""
+from typing import Any, Optional, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = Any
+
+class OccupancyGrid:
+    """A 2D or 3D occupancy grid indexed [x, y] / [x, y, z]; nonzero = blocked."""
+
+    def __new__(cls, array: ArrayLike) -> OccupancyGrid: ...
+    @property
+    def shape(self) -> tuple[int, ...]: ...
+    @property
+    def ndim(self) -> int: ...
+    @property
+    def blocked_count(self) -> int: ...
+    def to_numpy(self) -> npt.NDArray[np.bool_]: ...
+    def __array__(self, dtype: Any = None, copy: Optional[bool] = None) -> np.ndarray: ...
+    def inflate(self, radius: float) -> OccupancyGrid: ...
+
+# (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
+RawResult = tuple[str, npt.NDArray[np.int64], float, int, int, float, float, float, bool, int]
+
+def search(
+    grid: ArrayLike,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    heuristic: str = "octile",
+    weighting: str = "constant",
+    weight: float = 1.0,
+    obstacle_factor: bool = True,
+    dynamic_weight: bool = True,
+    w_max: float = 2.0,
+    w_min: float = 1.0,
+    max_iterations: Optional[int] = None,
+    corner_cutting: bool = False,
+    max_expansions: Optional[int] = None,
+    neighborhood: str = "full",
+) -> RawResult: ...
+def search_many(
+    grid: ArrayLike,
+    starts: Sequence[Sequence[int]],
+    goals: Sequence[Sequence[int]],
+    *,
+    heuristic: str = "octile",
+    weighting: str = "constant",
+    weight: float = 1.0,
+    obstacle_factor: bool = True,
+    dynamic_weight: bool = True,
+    w_max: float = 2.0,
+    w_min: float = 1.0,
+    max_iterations: Optional[int] = None,
+    corner_cutting: bool = False,
+    max_expansions: Optional[int] = None,
+    neighborhood: str = "full",
+) -> list[RawResult]: ...
+def line_of_sight(grid: ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
+def path_length(path: npt.NDArray[np.float64]) -> float: ...
+def turning_angle(path: npt.NDArray[np.float64]) -> float: ...
+def squared_distance_to_obstacles(grid: ArrayLike) -> npt.NDArray[np.float32]: ...
