@@ -1,4 +1,5 @@
-//! Quick timing of the core search without Python: `cargo run --release --example bench_astar -- 2048 [3]`.
+//! Quick timing of the core search without Python:
+//! `cargo run --release --example bench_astar -- SIZE [DIMS] [RUNS]` (random 20% grid, corner to corner).
 use _core::grid::OccupancyGrid;
 use _core::search::{astar, SearchOptions, Workspace};
 
@@ -6,6 +7,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(2048);
     let dims = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2usize);
+    let runs = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3usize);
     let shape = vec![n; dims];
     let cells = n.pow(dims as u32);
     let mut x = 88172645463325252u64;
@@ -25,7 +27,7 @@ fn main() {
             corner_cutting,
             ..Default::default()
         };
-        for _ in 0..3 {
+        for _ in 0..runs {
             let r = astar(&g, &vec![0; dims], &goal, &options, &mut ws).expect("valid query");
             println!(
                 "cc={corner_cutting} {:?} cost {:.3} expanded {} {:.1} ms {:.1} ns/expansion",

@@ -144,6 +144,21 @@ impl OccupancyGrid {
         (q[0] as usize * self.padded[1] + q[1] as usize) * self.padded[2] + q[2] as usize
     }
 
+    /// Padded coordinates of a storage index (inverse of `padded_index`).
+    #[inline]
+    pub fn padded_coords(&self, idx: usize) -> [u32; 3] {
+        let (xy, z) = if self.padded[2] == 1 {
+            (idx, 0)
+        } else {
+            (idx / self.padded[2], idx % self.padded[2])
+        };
+        [
+            (xy / self.padded[1]) as u32,
+            (xy % self.padded[1]) as u32,
+            z as u32,
+        ]
+    }
+
     /// Signed storage offset of a move `delta`.
     pub fn offset(&self, delta: [i32; 3]) -> isize {
         (delta[0] as isize * self.padded[1] as isize + delta[1] as isize) * self.padded[2] as isize

@@ -10,7 +10,6 @@ use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::invalid;
 use rayon::prelude::*;
-use std::cmp::Ordering;
 use std::time::Instant;
 
 /// Options of a search; `Default` is optimal octile A* without corner cutting.
@@ -85,46 +84,28 @@ pub struct SearchOutcome {
     pub memory_bytes: usize,
 }
 
-/// An open-list entry; the heap pops the lowest f, then the highest g. Both are kept as
-/// integer bit patterns (f, g >= 0 order like their bits) so comparisons are cheap.
+/// An open-list entry: f as its bit pattern and the cell's storage index. The open list pops
+/// the lowest f; among equal f the latest pushed (see `open_list`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct OpenEntry {
     f_bits: u64,
-    g_rank: u64,
-    q: [u32; 3],
+    idx: u32,
 }
 
 impl OpenEntry {
     #[inline]
-    fn new(f: f64, g: f64, q: [u32; 3]) -> Self {
+    fn new(f: f64, idx: usize) -> Self {
         Self {
             f_bits: f.to_bits(),
-            g_rank: u64::MAX - g.to_bits(),
-            q,
+            idx: idx as u32,
         }
     }
-
-    #[inline]
-    fn g(&self) -> f64 {
-        f64::from_bits(u64::MAX - self.g_rank)
-    }
 }
 
-impl Ord for OpenEntry {
-    #[inline]
-    fn cmp(&self, other: &Self) -> Ordering {
-        (other.f_bits, other.g_rank).cmp(&(self.f_bits, self.g_rank))
-    }
-}
 impl Keyed for OpenEntry {
     #[inline]
-    fn key(&self) -> f64 {
-        f64::from_bits(self.f_bits)
-    }
-}
-impl PartialOrd for OpenEntry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+    fn key_bits(&self) -> u64 {
+        self.f_bits
     }
 }
 
@@ -239,21 +220,23 @@ fn run<S: NodeStore, const THREE: bool>(
     let mut status = SearchStatus::NoPath;
 
     let start_idx = grid.padded_index(sq);
+    let goal_idx = grid.padded_index(gq);
     nodes.node(start_idx, sq).g = 0.0;
     open.reset(heuristic.estimate(std::array::from_fn(|k| {
         (f64::from(sq[k]) - goal_f[k]).abs()
     })));
-    open.push(OpenEntry::new(0.0, 0.0, sq));
+    open.push(OpenEntry::new(0.0, start_idx));
     while let Some(entry) = open.pop() {
-        let (gcur, q) = (entry.g(), entry.q);
-        let here = grid.padded_index(q);
+        let here = entry.idx as usize;
+        let q = grid.padded_coords(here);
         let node = nodes.node(here, q);
         if node.closed {
             continue;
         }
         node.closed = true;
+        let gcur = node.g;
         expanded += 1;
-        if q == gq {
+        if here == goal_idx {
             status = SearchStatus::Found;
             break;
         }
@@ -275,7 +258,8 @@ fn run<S: NodeStore, const THREE: bool>(
             let m = &moves.moves[dir];
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
             let ng = gcur + m.cost;
-            let n = nodes.node(here.wrapping_add_signed(m.offset), nq);
+            let next = here.wrapping_add_signed(m.offset);
+            let n = nodes.node(next, nq);
             if n.closed || ng >= n.g {
                 continue;
             }
@@ -300,7 +284,7 @@ fn run<S: NodeStore, const THREE: bool>(
             } else {
                 heuristic.estimate_2d(d[0], d[1])
             };
-            open.push(OpenEntry::new(ng + w * h, ng, nq));
+            open.push(OpenEntry::new(ng + w * h, next));
             generated += 1;
         }
     }

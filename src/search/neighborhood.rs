@@ -108,26 +108,69 @@ impl MoveSet {
     /// neighbourhood cell, then one mask test per move.
     #[inline]
     pub fn legal(&self, cells: &[u8], here: usize) -> u32 {
-        let occupied = self.around.iter().fold(0u32, |occ, &(bit, off)| {
-            occ | u32::from(cells[here.wrapping_add_signed(off)]) << bit
-        });
-        self.moves.iter().enumerate().fold(0u32, |bits, (i, m)| {
-            bits | u32::from(occupied & m.need == 0) << i
-        })
+        if self.moves.len() == 8 {
+            self.legal_fixed::<8>(cells, here)
+        } else {
+            self.legal_fixed::<26>(cells, here)
+        }
+    }
+
+    /// `legal` with the move count known at compile time, so the loops unroll.
+    #[inline(always)]
+    fn legal_fixed<const N: usize>(&self, cells: &[u8], here: usize) -> u32 {
+        let (Ok(around), Ok(moves)) = (
+            <&[(u32, isize); N]>::try_from(&self.around[..N]),
+            <&[Move; N]>::try_from(&self.moves[..N]),
+        ) else {
+            return 0;
+        };
+        let mut occupied = 0u32;
+        for &(bit, off) in around {
+            occupied |= u32::from(cells[here.wrapping_add_signed(off)]) << bit;
+        }
+        let mut bits = 0u32;
+        for (i, m) in moves.iter().enumerate() {
+            bits |= u32::from(occupied & m.need == 0) << i;
+        }
+        bits
+    }
+
+    /// The legal 2D moves for each of the 512 occupancy patterns of a 3x3 block (bit
+    /// 3 (dx + 1) + (dy + 1) for the cell at displacement (dx, dy)).
+    fn pattern_table_2d(&self) -> Vec<u8> {
+        (0..512u32)
+            .map(|pattern| {
+                let occupied = (0..9)
+                    .filter(|b| pattern >> b & 1 == 1)
+                    .fold(0u32, |occ, b| {
+                        occ | 1 << neighbour_bit([b / 3 - 1, b % 3 - 1, 0])
+                    });
+                self.moves.iter().enumerate().fold(0u8, |bits, (i, m)| {
+                    bits | u8::from(occupied & m.need == 0) << i
+                })
+            })
+            .collect()
     }
 }
 
-/// `MoveSet::legal` for every stored cell of a 2D grid (border cells get 0).
+/// `MoveSet::legal` for every stored cell of a 2D grid (border cells get 0), from each cell's
+/// 3x3 occupancy pattern and a 512-entry table.
 pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Vec<u8> {
     let cells = grid.cells();
     let [px, py, _] = grid.padded_dims();
+    let patterns = moves.pattern_table_2d();
     let mut table = vec![0u8; cells.len()];
     for x in 1..px - 1 {
+        let column = |x: usize| &cells[x * py..(x + 1) * py];
+        let (west, mid, east) = (column(x - 1), column(x), column(x + 1));
+        let row = &mut table[x * py..(x + 1) * py];
         for y in 1..py - 1 {
-            let i = x * py + y;
-            if cells[i] == 0 {
-                table[i] = moves.legal(cells, i) as u8;
+            if mid[y] != 0 {
+                continue;
             }
+            let bits =
+                |c: &[u8]| u32::from(c[y - 1]) | u32::from(c[y]) << 1 | u32::from(c[y + 1]) << 2;
+            row[y] = patterns[(bits(west) | bits(mid) << 3 | bits(east) << 6) as usize];
         }
     }
     table
@@ -178,6 +221,35 @@ mod tests {
             assert_eq!(kept(upper), want.to_vec(), "alpha {upper}");
         }
         assert_eq!(kept(0.0), vec![1, 2, 3, 4, 5]);
+    }
+
+    #[test]
+    fn move_table_matches_direct_legality() {
+        let mut x = 5u64;
+        let flags: Vec<bool> = (0..400)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x % 3 == 0
+            })
+            .collect();
+        let g = OccupancyGrid::from_blocked(&[20, 20], flags).unwrap();
+        for cc in [false, true] {
+            let set = moves(&g, cc);
+            let table = move_table(&g, &set);
+            for px in 1..21 {
+                for py in 1..21 {
+                    let i = g.padded_index([px, py, 0]);
+                    let want = if g.cells()[i] == 0 {
+                        set.legal(g.cells(), i) as u8
+                    } else {
+                        0
+                    };
+                    assert_eq!(table[i], want, "cell {px},{py} cc {cc}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,38 +1,41 @@
-//! The open list: a bucket queue over f with an exact binary heap for the current bucket.
+//! The open list: a bucket queue over f whose current bucket is kept as levels of equal f.
 //!
-//! Entries whose f lies below the current bucket's upper edge go to a small heap; later ones are
-//! appended to their bucket and heapified only when the search reaches it. Pops therefore come in
-//! exactly the order of one global heap (same comparator, ties always share a bucket), while the
-//! heap the search works on stays a few hundred entries and cache-resident instead of the
-//! hundreds of thousands a grid A* frontier holds.
-use std::collections::BinaryHeap;
+//! Entries whose f lies below the current bucket's upper edge go to the current bucket; later
+//! ones are appended to their bucket, which is sorted into levels only when the search reaches it.
+//! Pops come in exact f order; among equal f the most recently pushed entry comes first
+//! (depth-first among ties, which on grids favours the deeper node just as "larger g first" does,
+//! and never changes the cost found). A grid A* frontier holds huge plateaus of equal f: as
+//! levels, pushing onto and popping from a plateau are O(1), where a heap pays O(log n) each.
 
 /// Width of a bucket in f (cell units).
 const WIDTH: f64 = 1.0 / 32.0;
 /// Buckets above the base; entries beyond wait in `overflow` until the buckets are spent.
 const SPAN: usize = 1 << 17;
 
+/// The f value an entry is ordered by, as bits (f >= 0, so bits order like values).
+pub(crate) trait Keyed {
+    fn key_bits(&self) -> u64;
+}
+
 #[derive(Debug)]
-pub(crate) struct OpenList<E: Ord + Keyed> {
+pub(crate) struct OpenList<E: Copy + Keyed> {
     base: f64,
     current: usize,
-    heap: BinaryHeap<E>,
+    /// The current bucket: (f bits, entries) by descending f; the last level is the minimum.
+    levels: Vec<(u64, Vec<E>)>,
+    spare: Vec<Vec<E>>,
     buckets: Vec<Vec<E>>,
     overflow: Vec<E>,
     pending: usize,
 }
 
-/// The f value an entry is bucketed by.
-pub(crate) trait Keyed {
-    fn key(&self) -> f64;
-}
-
-impl<E: Ord + Keyed> Default for OpenList<E> {
+impl<E: Copy + Keyed> Default for OpenList<E> {
     fn default() -> Self {
         Self {
             base: 0.0,
             current: 0,
-            heap: BinaryHeap::new(),
+            levels: Vec::new(),
+            spare: Vec::new(),
             buckets: Vec::new(),
             overflow: Vec::new(),
             pending: 0,
@@ -40,10 +43,13 @@ impl<E: Ord + Keyed> Default for OpenList<E> {
     }
 }
 
-impl<E: Ord + Keyed> OpenList<E> {
+impl<E: Copy + Keyed> OpenList<E> {
     /// Empties the list; f values from `base` on are bucketed.
     pub fn reset(&mut self, base: f64) {
-        self.heap.clear();
+        while let Some((_, mut v)) = self.levels.pop() {
+            v.clear();
+            self.spare.push(v);
+        }
         for b in &mut self.buckets {
             b.clear();
         }
@@ -55,10 +61,10 @@ impl<E: Ord + Keyed> OpenList<E> {
 
     #[inline]
     pub fn push(&mut self, e: E) {
-        let offset = (e.key() - self.base) * (1.0 / WIDTH);
-        // NaN and anything at or below the current bucket go straight to the heap.
+        let offset = (f64::from_bits(e.key_bits()) - self.base) * (1.0 / WIDTH);
+        // NaN and anything at or below the current bucket go straight to the current levels.
         if !(offset >= (self.current + 1) as f64) {
-            self.heap.push(e);
+            self.push_current(e);
             return;
         }
         let b = offset as usize;
@@ -74,10 +80,36 @@ impl<E: Ord + Keyed> OpenList<E> {
     }
 
     #[inline]
+    fn push_current(&mut self, e: E) {
+        let k = e.key_bits();
+        if let Some((last, v)) = self.levels.last_mut() {
+            if *last == k {
+                v.push(e);
+                return;
+            }
+        }
+        let i = self.levels.partition_point(|(lk, _)| *lk > k);
+        match self.levels.get_mut(i) {
+            Some((lk, v)) if *lk == k => v.push(e),
+            _ => {
+                let mut v = self.spare.pop().unwrap_or_default();
+                v.push(e);
+                self.levels.insert(i, (k, v));
+            }
+        }
+    }
+
+    #[inline]
     pub fn pop(&mut self) -> Option<E> {
         loop {
-            if let Some(e) = self.heap.pop() {
-                return Some(e);
+            if let Some((_, v)) = self.levels.last_mut() {
+                if let Some(e) = v.pop() {
+                    return Some(e);
+                }
+                if let Some((_, v)) = self.levels.pop() {
+                    self.spare.push(v);
+                }
+                continue;
             }
             if self.pending == 0 && self.overflow.is_empty() {
                 return None;
@@ -86,11 +118,14 @@ impl<E: Ord + Keyed> OpenList<E> {
         }
     }
 
-    /// Moves the next non-empty bucket into the heap (rebasing on the overflow when none is left).
+    /// Sorts the next non-empty bucket into levels (rebasing on the overflow when none is left).
     fn advance(&mut self) {
         if self.pending == 0 {
             let rest = std::mem::take(&mut self.overflow);
-            let low = rest.iter().map(Keyed::key).fold(f64::INFINITY, f64::min);
+            let low = rest
+                .iter()
+                .map(|e| f64::from_bits(e.key_bits()))
+                .fold(f64::INFINITY, f64::min);
             self.reset(low);
             for e in rest {
                 self.push(e);
@@ -100,16 +135,32 @@ impl<E: Ord + Keyed> OpenList<E> {
         while self.buckets[self.current].is_empty() {
             self.current += 1;
         }
-        let next = std::mem::take(&mut self.buckets[self.current]);
+        let mut next = std::mem::take(&mut self.buckets[self.current]);
         self.pending -= next.len();
-        let mut spent = std::mem::replace(&mut self.heap, BinaryHeap::from(next)).into_vec();
-        spent.clear();
-        self.buckets[self.current] = spent;
+        // Stable: equal f keep their push order, so the latest pushed pops first.
+        next.sort_by(|a, b| b.key_bits().cmp(&a.key_bits()));
+        for e in next.iter().copied() {
+            match self.levels.last_mut() {
+                Some((k, v)) if *k == e.key_bits() => v.push(e),
+                _ => {
+                    let mut v = self.spare.pop().unwrap_or_default();
+                    v.push(e);
+                    self.levels.push((e.key_bits(), v));
+                }
+            }
+        }
+        next.clear();
+        self.buckets[self.current] = next;
     }
 
     pub fn capacity_bytes(&self) -> usize {
-        let cap: usize = self.buckets.iter().map(Vec::capacity).sum::<usize>()
-            + self.heap.capacity()
+        let cap: usize = self
+            .buckets
+            .iter()
+            .chain(self.spare.iter())
+            .map(Vec::capacity)
+            .sum::<usize>()
+            + self.levels.iter().map(|(_, v)| v.capacity()).sum::<usize>()
             + self.overflow.capacity();
         cap * std::mem::size_of::<E>()
     }
@@ -118,12 +169,13 @@ impl<E: Ord + Keyed> OpenList<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::BinaryHeap;
 
     #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
     struct Rev(std::cmp::Reverse<u64>);
     impl Keyed for Rev {
-        fn key(&self) -> f64 {
-            self.0 .0 as f64 / 16.0
+        fn key_bits(&self) -> u64 {
+            (self.0 .0 as f64 / 16.0).to_bits()
         }
     }
 
