@@ -8,6 +8,12 @@ from .result import PlanResult
 
 __all__ = ["astar", "astar_many", "line_of_sight", "HEURISTICS"]
 
+
+def _check_weight(weight: object) -> None:
+    # The core treats an omitted weight as 1; an explicit None is a mistake, not "default".
+    if weight is None:
+        raise TypeError("weight: expected a real number >= 1, got None")
+
 HEURISTICS = ("octile", "euclidean", "manhattan", "chebyshev", "zero")
 
 
@@ -30,6 +36,7 @@ def astar(
     it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
     interpreter is released during the search.
     """
+    _check_weight(weight)
     raw = _core.search(
         grid,
         start,
@@ -54,6 +61,7 @@ def astar_many(
 ) -> list[PlanResult]:
     """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
     interpreter released. Options as for :func:`astar`."""
+    _check_weight(weight)
     raws = _core.search_many(
         grid,
         starts,

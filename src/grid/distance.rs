@@ -49,9 +49,15 @@ pub fn inflate(grid: &OccupancyGrid, radius: f64) -> Result<OccupancyGrid> {
             "radius: must be a finite number >= 0 (cells), got {radius}"
         ));
     }
-    let r2 = (radius * radius) as f32;
+    // Squared distances are whole numbers, exact in f32. Comparing the correctly rounded distance
+    // with the radius (not d^2 with a rounded radius^2) makes radius = sqrt(k) include distance
+    // sqrt(k); an obstacle-free grid's infinite distances are never within reach.
     let d = squared_distance_to_obstacles(grid);
-    OccupancyGrid::from_blocked(grid.shape(), d.into_iter().map(|v| v <= r2))
+    OccupancyGrid::from_blocked(
+        grid.shape(),
+        d.into_iter()
+            .map(|v| v.is_finite() && f64::from(v).sqrt() <= radius),
+    )
 }
 
 fn other_axes(axis: usize) -> (usize, usize) {
@@ -175,6 +181,15 @@ mod tests {
         assert!(!big.is_blocked([6, 6, 0]));
         assert!(big.is_blocked([5, 5, 0]));
         assert_eq!(big.blocked_count(), 13);
+        assert_eq!(inflate(&g, 1.999_999_999).unwrap().blocked_count(), 9);
+        assert_eq!(inflate(&g, 5f64.sqrt()).unwrap().blocked_count(), 21);
+        assert_eq!(inflate(&g, 0.3 / 0.1).unwrap().blocked_count(), 25);
+        assert_eq!(
+            inflate(&OccupancyGrid::empty(&[4, 4]).unwrap(), 1e200)
+                .unwrap()
+                .blocked_count(),
+            0
+        );
         assert!(inflate(&g, -1.0).is_err());
         assert!(inflate(&g, f64::NAN).is_err());
     }

@@ -1,12 +1,12 @@
 //! Path metrics of the paper's tables: path length and total turning angle.
 use nalgebra::Vector3;
 
-/// Euclidean length of a polyline (sum of segment lengths).
+/// Euclidean length of a polyline (sum of segment lengths; +0.0 for fewer than two points).
 pub fn path_length(points: &[[f64; 3]]) -> f64 {
     points
         .windows(2)
         .map(|w| (Vector3::from(w[1]) - Vector3::from(w[0])).norm())
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Sum of absolute heading changes at interior vertices, in degrees (paper: "turning angle").
@@ -20,7 +20,7 @@ pub fn turning_angle_deg(points: &[[f64; 3]]) -> f64 {
     headings
         .windows(2)
         .map(|h| h[0].cross(&h[1]).norm().atan2(h[0].dot(&h[1])).to_degrees())
-        .sum()
+        .fold(0.0, |a, b| a + b)
 }
 
 #[cfg(test)]
@@ -38,7 +38,10 @@ mod tests {
         ];
         assert!((path_length(&p) - (2.0 + 2f64.sqrt())).abs() < 1e-12);
         assert!((turning_angle_deg(&p) - 90.0).abs() < 1e-9);
-        assert_eq!(turning_angle_deg(&p[..2]), 0.0);
+        assert!(
+            turning_angle_deg(&p[..2]).is_sign_positive()
+                && path_length(&p[..1]).is_sign_positive()
+        );
         let back = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
         assert!((turning_angle_deg(&back) - 180.0).abs() < 1e-9);
     }

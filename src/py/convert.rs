@@ -56,6 +56,51 @@ pub fn point(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         .collect()
 }
 
+/// A real number argument: ints and floats of any size (out-of-range values become +-inf, which
+/// the core then rejects with its own message).
+pub fn real(what: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<PyBool>()
+        || (!v.is_instance_of::<PyInt>() && v.getattr("__float__").is_err())
+    {
+        return Err(PyTypeError::new_err(format!(
+            "{what}: expected a real number, got {} ({})",
+            repr(v),
+            type_name(v)
+        )));
+    }
+    match v.extract::<f64>() {
+        Ok(x) => Ok(x),
+        Err(_) if v.is_instance_of::<PyInt>() => Ok(if v.gt(0)? {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        }),
+        Err(_) => Err(PyTypeError::new_err(format!(
+            "{what}: expected a real number, got {}",
+            repr(v)
+        ))),
+    }
+}
+
+/// A positive integer count (budgets, iteration limits).
+pub fn positive_count(what: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
+    if v.is_instance_of::<PyBool>() || v.getattr("__index__").is_err() {
+        return Err(PyTypeError::new_err(format!(
+            "{what}: expected a positive integer or None, got {} ({})",
+            repr(v),
+            type_name(v)
+        )));
+    }
+    let i = v.call_method0("__index__")?;
+    if !i.gt(0)? {
+        return Err(PyValueError::new_err(format!(
+            "{what}: must be a positive integer or None, got {}",
+            repr(&i)
+        )));
+    }
+    Ok(i.extract::<u64>().unwrap_or(u64::MAX))
+}
+
 /// A list of cells (for astar_many's starts and goals).
 pub fn cells(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<i64>>> {
     sequence(what, obj)?
@@ -66,7 +111,10 @@ pub fn cells(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<i64>>> {
 }
 
 fn sequence<'py>(what: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
-    if obj.is_instance_of::<pyo3::types::PyString>() || obj.getattr("__len__").is_err() {
+    if obj.is_instance_of::<pyo3::types::PyString>()
+        || obj.is_instance_of::<pyo3::types::PyBytes>()
+        || obj.getattr("__len__").is_err()
+    {
         return Err(PyTypeError::new_err(format!(
             "{what}: expected a sequence of coordinates such as (x, y) or (x, y, z), got {}",
             type_name(obj)

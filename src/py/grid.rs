@@ -1,6 +1,6 @@
 //! `uavplan.OccupancyGrid`: a NumPy array taken once into core storage, with the search
 //! workspaces that repeated queries on it reuse.
-use super::convert::type_name;
+use super::convert::{real, type_name};
 use crate::grid::{distance, OccupancyGrid};
 use crate::search::WorkspacePool;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -46,6 +46,12 @@ impl PyOccupancyGrid {
             return Err(PyTypeError::new_err(format!(
                 "grid: dtype {} is not numeric; pass a bool array or numbers (nonzero = blocked)",
                 dtype.str()?
+            )));
+        }
+        let ndim: usize = arr.getattr("ndim")?.extract()?;
+        if ndim != 2 && ndim != 3 {
+            return Err(PyValueError::new_err(format!(
+                "grid: must be 2D [x, y] or 3D [x, y, z], got an array with {ndim} dimensions"
             )));
         }
         let arr = if kind == "b" || dtype.getattr("name")?.extract::<String>()? == "uint8" {
@@ -130,7 +136,8 @@ impl PyOccupancyGrid {
     /// A grid whose obstacles are grown by a Euclidean `radius` in cells (a cell becomes blocked
     /// when a blocked cell's centre lies within `radius` of its centre). Computed with one exact
     /// distance transform; the interpreter is released meanwhile.
-    fn inflate(&self, py: Python<'_>, radius: f64) -> PyResult<Self> {
+    fn inflate(&self, py: Python<'_>, radius: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let radius = real("radius", radius)?;
         let grid = self.grid.clone();
         let out = py.detach(move || distance::inflate(&grid, radius))?;
         Ok(Self::wrap(out))

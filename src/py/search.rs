@@ -1,5 +1,5 @@
 //! Bindings of the A* search: one query, or many in parallel, with the interpreter released.
-use super::convert::{cell, cell_array, cells};
+use super::convert::{cell, cell_array, cells, positive_count, real};
 use super::grid::PyOccupancyGrid;
 use crate::path::metrics;
 use crate::search::{
@@ -14,23 +14,29 @@ use pyo3::types::PyTuple;
 fn options(
     heuristic: &str,
     weighting: &str,
-    weight: f64,
+    weight: Option<&Bound<'_, PyAny>>,
     obstacle_factor: bool,
     dynamic_weight: bool,
-    w_max: f64,
-    w_min: f64,
-    max_iterations: Option<u64>,
+    w_max: Option<&Bound<'_, PyAny>>,
+    w_min: Option<&Bound<'_, PyAny>>,
+    max_iterations: Option<&Bound<'_, PyAny>>,
     corner_cutting: bool,
-    max_expansions: Option<i64>,
+    max_expansions: Option<&Bound<'_, PyAny>>,
     neighborhood: &str,
 ) -> PyResult<SearchOptions> {
+    let max_iterations = max_iterations
+        .map(|v| positive_count("max_iterations", v))
+        .transpose()?;
+    let value = |what: &str, v: Option<&Bound<'_, PyAny>>, default: f64| {
+        v.map_or(Ok(default), |v| real(what, v))
+    };
     let weighting = match weighting {
-        "constant" => Weighting::Constant(weight),
+        "constant" => Weighting::Constant(value("weight", weight, 1.0)?),
         "obstacle_ratio" => Weighting::ObstacleRatio { obstacle_factor, dynamic_weight },
         "distance_ratio" => Weighting::DistanceRatio { dynamic_weight },
         "adaptive" => Weighting::Adaptive {
-            w_max,
-            w_min,
+            w_max: value("w_max", w_max, 2.0)?,
+            w_min: value("w_min", w_min, 1.0)?,
             max_iterations: max_iterations
                 .ok_or_else(|| PyValueError::new_err("max_iterations: the adaptive weight needs a positive integer"))?,
         },
@@ -50,14 +56,9 @@ fn options(
             )))
         }
     };
-    let max_expansions = match max_expansions {
-        Some(n) if n <= 0 => {
-            return Err(PyValueError::new_err(format!(
-                "max_expansions: must be a positive integer or None, got {n}"
-            )))
-        }
-        n => n.map(|v| v as u64),
-    };
+    let max_expansions = max_expansions
+        .map(|v| positive_count("max_expansions", v))
+        .transpose()?;
     Ok(SearchOptions {
         heuristic: heuristic.parse::<Heuristic>()?,
         weighting,
@@ -87,8 +88,8 @@ fn outcome<'py>(py: Python<'py>, o: SearchOutcome, d: usize) -> PyResult<Bound<'
 }
 
 #[pyfunction]
-#[pyo3(signature = (grid, start, goal, *, heuristic="octile", weighting="constant", weight=1.0,
-    obstacle_factor=true, dynamic_weight=true, w_max=2.0, w_min=1.0, max_iterations=None,
+#[pyo3(signature = (grid, start, goal, *, heuristic="octile", weighting="constant", weight=None,
+    obstacle_factor=true, dynamic_weight=true, w_max=None, w_min=None, max_iterations=None,
     corner_cutting=false, max_expansions=None, neighborhood="full"))]
 #[allow(clippy::too_many_arguments)]
 pub fn search<'py>(
@@ -98,14 +99,14 @@ pub fn search<'py>(
     goal: &Bound<'py, PyAny>,
     heuristic: &str,
     weighting: &str,
-    weight: f64,
+    weight: Option<Bound<'py, PyAny>>,
     obstacle_factor: bool,
     dynamic_weight: bool,
-    w_max: f64,
-    w_min: f64,
-    max_iterations: Option<u64>,
+    w_max: Option<Bound<'py, PyAny>>,
+    w_min: Option<Bound<'py, PyAny>>,
+    max_iterations: Option<Bound<'py, PyAny>>,
     corner_cutting: bool,
-    max_expansions: Option<i64>,
+    max_expansions: Option<Bound<'py, PyAny>>,
     neighborhood: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
@@ -113,14 +114,14 @@ pub fn search<'py>(
     let opts = options(
         heuristic,
         weighting,
-        weight,
+        weight.as_ref(),
         obstacle_factor,
         dynamic_weight,
-        w_max,
-        w_min,
-        max_iterations,
+        w_max.as_ref(),
+        w_min.as_ref(),
+        max_iterations.as_ref(),
         corner_cutting,
-        max_expansions,
+        max_expansions.as_ref(),
         neighborhood,
     )?;
     let inner = g.get();
@@ -130,8 +131,8 @@ pub fn search<'py>(
 }
 
 #[pyfunction]
-#[pyo3(signature = (grid, starts, goals, *, heuristic="octile", weighting="constant", weight=1.0,
-    obstacle_factor=true, dynamic_weight=true, w_max=2.0, w_min=1.0, max_iterations=None,
+#[pyo3(signature = (grid, starts, goals, *, heuristic="octile", weighting="constant", weight=None,
+    obstacle_factor=true, dynamic_weight=true, w_max=None, w_min=None, max_iterations=None,
     corner_cutting=false, max_expansions=None, neighborhood="full"))]
 #[allow(clippy::too_many_arguments)]
 pub fn search_many<'py>(
@@ -141,14 +142,14 @@ pub fn search_many<'py>(
     goals: &Bound<'py, PyAny>,
     heuristic: &str,
     weighting: &str,
-    weight: f64,
+    weight: Option<Bound<'py, PyAny>>,
     obstacle_factor: bool,
     dynamic_weight: bool,
-    w_max: f64,
-    w_min: f64,
-    max_iterations: Option<u64>,
+    w_max: Option<Bound<'py, PyAny>>,
+    w_min: Option<Bound<'py, PyAny>>,
+    max_iterations: Option<Bound<'py, PyAny>>,
     corner_cutting: bool,
-    max_expansions: Option<i64>,
+    max_expansions: Option<Bound<'py, PyAny>>,
     neighborhood: &str,
 ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
     let g = PyOccupancyGrid::coerce(grid)?;
@@ -163,14 +164,14 @@ pub fn search_many<'py>(
     let opts = options(
         heuristic,
         weighting,
-        weight,
+        weight.as_ref(),
         obstacle_factor,
         dynamic_weight,
-        w_max,
-        w_min,
-        max_iterations,
+        w_max.as_ref(),
+        w_min.as_ref(),
+        max_iterations.as_ref(),
         corner_cutting,
-        max_expansions,
+        max_expansions.as_ref(),
         neighborhood,
     )?;
     let inner = g.get();

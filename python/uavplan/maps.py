@@ -1,0 +1,248 @@
+"""Readers for the MovingAI benchmark files: grids (.map), voxel maps (.3dmap) and scenarios.
+
+Formats: Sturtevant 2012 (2D) and Brewer & Sturtevant 2018 (3D); see movingai.com.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir"]
+
+# Terrain characters of the .map format; '@', 'O' (out of bounds), 'T' (trees) and 'W' (water,
+# not enterable from ordinary terrain) are blocked, '.', 'G' and 'S' (swamp) are free.
+_TERRAIN = np.zeros(256, dtype=bool)
+_TERRAIN[np.frombuffer(b".GS@OTW", dtype=np.uint8)] = True
+_BLOCKED = np.zeros(256, dtype=bool)
+_BLOCKED[np.frombuffer(b"@OTW", dtype=np.uint8)] = True
+
+_DECIMAL = re.compile(r"[0-9]+(?:\.([0-9]*))?")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One benchmark problem and its published optimal cost.
+
+    `decimals` is how many digits the file prints after the point of `optimal`; `bucket` (2D only)
+    and `map_name` are as written in the file.
+    """
+
+    start: tuple[int, ...]
+    goal: tuple[int, ...]
+    optimal: float
+    decimals: int
+    bucket: int | None = None
+    map_name: str | None = None
+
+
+def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
+    """Load a MovingAI map as a bool array, True = blocked.
+
+    A `.map` grid (header `type octile`) gives shape (width, height) indexed [x, y]; a `.3dmap`
+    voxel list (header `voxel X Y Z`) gives shape (X, Y, Z) indexed [x, y, z]. The format is told
+    by the header line.
+    """
+    path = Path(path)
+    data = path.read_bytes()
+    head = data.partition(b"\n")[0]
+    kind = head.split()[:1]
+    if kind == [b"type"]:
+        return _load_grid(path, data.replace(b"\r\n", b"\n").split(b"\n"))
+    if kind == [b"voxel"]:
+        return _load_voxels(path, data)
+    raise ValueError(
+        f"{path}:1: not a MovingAI map: expected a 'type octile' or 'voxel X Y Z' header, "
+        f"got {head!r}"
+    )
+
+
+def load_movingai_scenarios(path: str | os.PathLike[str]) -> list[Scenario]:
+    """Load a `.scen` (2D) or `.3dscen` (3D) scenario file, in file order.
+
+    2D lines are `bucket map width height sx sy gx gy optimal` (tab-separated, older or newer
+    generation); 3D files name the map on line 2, then `sx sy sz gx gy gz optimal ratio`.
+    """
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text ({exc})") from None
+    lines = text.replace("\r\n", "\n").split("\n")
+    if not re.fullmatch(r"version [0-9.]+", lines[0].strip()):
+        raise ValueError(f"{path}:1: expected a 'version N' header, got {lines[0]!r}")
+    body = [(lineno, line) for lineno, line in enumerate(lines[1:], 2) if line.strip()]
+    map_name = None
+    if body and len(body[0][1].split()) == 1:
+        map_name = body.pop(0)[1].strip()
+    scenarios = []
+    for lineno, line in body:
+        try:
+            if map_name is None:
+                scenarios.append(_scenario_2d(line))
+            else:
+                scenarios.append(_scenario_3d(line, map_name))
+        except ValueError as exc:
+            raise ValueError(f"{path}:{lineno}: {exc}: {line!r}") from None
+    return scenarios
+
+
+def movingai_dir() -> Path | None:
+    """Directory of the MovingAI benchmark maps, or None if it cannot be found.
+
+    $UAVPLAN_MOVINGAI_DIR if set, else the first `shared/maps/movingai` found walking up from the
+    working directory and then from this file (the repository's sibling `../shared`).
+    """
+    env = os.environ.get("UAVPLAN_MOVINGAI_DIR")
+    if env:
+        return Path(env)
+    for origin in (Path.cwd(), Path(__file__).resolve().parent):
+        for parent in (origin, *origin.parents):
+            candidate = parent / "shared" / "maps" / "movingai"
+            if candidate.is_dir():
+                return candidate
+    return None
+
+
+def _load_grid(path: Path, lines: list[bytes]) -> np.ndarray:
+    header: dict[bytes, bytes] = {}
+    for index, line in enumerate(lines):
+        words = line.split()
+        if words == [b"map"]:
+            break
+        if len(words) != 2 or words[0] not in (b"type", b"height", b"width") or words[0] in header:
+            raise ValueError(
+                f"{path}:{index + 1}: expected 'type T', 'height H', 'width W' or 'map', "
+                f"got {line!r}"
+            )
+        header[words[0]] = words[1]
+    else:
+        raise ValueError(f"{path}: no 'map' line ending the header")
+    try:
+        height, width = int(header[b"height"]), int(header[b"width"])
+    except (KeyError, ValueError):
+        raise ValueError(f"{path}: header needs integer 'height' and 'width' lines") from None
+    rows = lines[index + 1 :]
+    while rows and not rows[-1]:
+        rows.pop()
+    first_row = index + 2  # 1-based file line of grid row y = 0
+    if len(rows) != height:
+        raise ValueError(
+            f"{path}:{first_row + min(len(rows), height)}: expected {height} grid rows "
+            f"(header 'height {height}'), found {len(rows)}"
+        )
+    short = next((y for y, row in enumerate(rows) if len(row) != width), None)
+    if short is not None:
+        raise ValueError(
+            f"{path}:{first_row + short}: expected {width} characters (header 'width {width}'), "
+            f"got {len(rows[short])}: {rows[short]!r}"
+        )
+    cells = np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(height, width)
+    unknown = ~_TERRAIN[cells]
+    if unknown.any():
+        y, x = np.argwhere(unknown)[0]
+        raise ValueError(
+            f"{path}:{first_row + y}: unknown terrain {chr(cells[y, x])!r} at x={x} "
+            f"(expected one of '.GS@OTW'): {rows[y]!r}"
+        )
+    return np.ascontiguousarray(_BLOCKED[cells].T)
+
+
+def _load_voxels(path: Path, data: bytes) -> np.ndarray:
+    head, _, body = data.partition(b"\n")
+    words = head.split()
+    if len(words) != 4 or not all(w.isdigit() and int(w) > 0 for w in words[1:]):
+        raise ValueError(f"{path}:1: expected 'voxel X Y Z' with positive sizes, got {head!r}")
+    shape = tuple(int(w) for w in words[1:])
+    coords, line_index = _parse_int_triples(path, body)
+    outside = np.flatnonzero((coords >= np.array(shape)).any(axis=1))
+    if outside.size:
+        lineno = line_index[outside[0]]
+        raise ValueError(
+            f"{path}:{lineno + 2}: voxel outside the {shape} box: {_line(body, lineno)!r}"
+        )
+    grid = np.zeros(shape, dtype=bool)
+    grid[coords[:, 0], coords[:, 1], coords[:, 2]] = True
+    return grid
+
+
+def _parse_int_triples(path: Path, body: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """Parse lines of three non-negative integers; returns the (n, 3) values and each row's line.
+
+    Vectorised over bytes: the voxel files have up to ~220k lines.
+    """
+    buf = np.frombuffer(body, dtype=np.uint8)
+    digit = (buf >= ord("0")) & (buf <= ord("9"))
+    newline = buf == ord("\n")
+    line_of = np.cumsum(newline) - newline  # 0-based line (after the header) of every byte
+    bad = ~(digit | newline | (buf == ord(" ")) | (buf == ord("\t")) | (buf == ord("\r")))
+    if bad.any():
+        lineno = line_of[np.argmax(bad)]
+        raise ValueError(
+            f"{path}:{lineno + 2}: expected three non-negative integers 'x y z', "
+            f"got {_line(body, lineno)!r}"
+        )
+    is_start = digit.copy()
+    is_start[1:] &= ~digit[:-1]
+    is_end = digit.copy()
+    is_end[:-1] &= ~digit[1:]
+    starts = np.flatnonzero(is_start)
+    lengths = np.flatnonzero(is_end) + 1 - starts
+    token_line = line_of[starts]
+    per_line = np.bincount(token_line)
+    wrong = np.flatnonzero((per_line != 0) & (per_line != 3))
+    long = token_line[lengths > 18]  # more digits than int64 holds
+    if wrong.size or long.size:
+        lineno = min(wrong[:1].tolist() + long[:1].tolist())
+        raise ValueError(
+            f"{path}:{lineno + 2}: expected three non-negative integers 'x y z', "
+            f"got {_line(body, lineno)!r}"
+        )
+    values = np.zeros(starts.size, dtype=np.int64)
+    for k in range(int(lengths.max(initial=0))):
+        more = lengths > k
+        values[more] = values[more] * 10 + (buf[starts[more] + k] - ord("0"))
+    return values.reshape(-1, 3), token_line[::3]
+
+
+def _line(body: bytes, index: int) -> bytes:
+    return body.split(b"\n")[index].rstrip(b"\r")
+
+
+def _scenario_2d(line: str) -> Scenario:
+    fields = line.split("\t") if "\t" in line else line.split()
+    if len(fields) != 9:
+        raise ValueError(
+            f"expected 9 fields 'bucket map width height sx sy gx gy optimal', got {len(fields)}"
+        )
+    bucket, _width, _height, sx, sy, gx, gy = _ints([fields[0], *fields[2:8]])
+    optimal, decimals = _decimal(fields[8])
+    return Scenario((sx, sy), (gx, gy), optimal, decimals, bucket=bucket, map_name=fields[1])
+
+
+def _scenario_3d(line: str, map_name: str) -> Scenario:
+    fields = line.split()
+    if len(fields) != 8:
+        raise ValueError(f"expected 8 fields 'sx sy sz gx gy gz optimal ratio', got {len(fields)}")
+    coords = _ints(fields[:6])
+    optimal, decimals = _decimal(fields[6])
+    _decimal(fields[7])  # the ratio column: validated, not kept
+    return Scenario(tuple(coords[:3]), tuple(coords[3:]), optimal, decimals, map_name=map_name)
+
+
+def _ints(fields: list[str]) -> list[int]:
+    for field in fields:
+        if not (field.isascii() and field.isdigit()):
+            raise ValueError(f"expected a non-negative integer, got {field!r}")
+    return [int(field) for field in fields]
+
+
+def _decimal(field: str) -> tuple[float, int]:
+    match = _DECIMAL.fullmatch(field.strip())
+    if match is None:
+        raise ValueError(f"expected a non-negative decimal number, got {field!r}")
+    return float(field), len(match.group(1) or "")

@@ -1,0 +1,30 @@
+"""Shared test setup: tests/ on sys.path for the helper modules, and the MovingAI maps fixture."""
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+from uavplan.maps import movingai_dir
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+pytest.register_assert_rewrite("pathcheck")
+
+
+@pytest.fixture(scope="session")
+def movingai() -> Path:
+    """The MovingAI benchmark folder (holding 2d/ and 3d/).
+
+    Skips the test when it is missing, or fails it if UAVPLAN_REQUIRE_MAPS=1 (CI).
+    """
+    directory = movingai_dir()
+    if directory is None or not ((directory / "2d").is_dir() and (directory / "3d").is_dir()):
+        message = (
+            "MovingAI maps not found: set UAVPLAN_MOVINGAI_DIR to the folder holding 2d/ and 3d/ "
+            f"(looked at {directory})"
+        )
+        if os.environ.get("UAVPLAN_REQUIRE_MAPS") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
+    return directory

@@ -1,0 +1,115 @@
+"""Independent checks for grid paths: validity under the MovingAI move rules, and optimal costs.
+
+Move rules (as in uavplan and the MovingAI benchmarks): 8-connected in 2D, 26-connected in 3D,
+step cost = Euclidean step length (1, sqrt2, sqrt3). Without corner cutting a move is legal only
+if every cell of its axis-aligned bounding box is free; with corner cutting only its two ends.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+
+
+def grid_path_problem(grid, path, start, goal, corner_cutting=False) -> str | None:
+    """Describe the first way `path` breaks the move rules on `grid` (True = blocked), or None."""
+    grid = np.asarray(grid, dtype=bool)
+    path = np.asarray(path)
+    if path.ndim != 2 or path.shape[1] != grid.ndim or len(path) == 0:
+        return f"path has shape {path.shape}, expected (N >= 1, {grid.ndim})"
+    if not np.issubdtype(path.dtype, np.integer):
+        return f"path has dtype {path.dtype}, expected integer cells"
+    if tuple(path[0]) != tuple(start):
+        return f"path starts at {tuple(path[0])}, expected start {tuple(start)}"
+    if tuple(path[-1]) != tuple(goal):
+        return f"path ends at {tuple(path[-1])}, expected goal {tuple(goal)}"
+    outside = ~((path >= 0) & (path < grid.shape)).all(axis=1)
+    if outside.any():
+        i = int(np.argmax(outside))
+        return f"path[{i}] = {tuple(path[i])} is outside the grid {grid.shape}"
+    blocked = grid[tuple(path.T)]
+    if blocked.any():
+        i = int(np.argmax(blocked))
+        return f"path[{i}] = {tuple(path[i])} is a blocked cell"
+    steps = np.diff(path, axis=0)
+    not_neighbour = np.abs(steps).max(axis=1, initial=0) != 1
+    if not_neighbour.any():
+        i = int(np.argmax(not_neighbour))
+        return f"step {i}: {tuple(path[i])} -> {tuple(path[i + 1])} is not a move to a neighbour"
+    if not corner_cutting:
+        for corner in itertools.product((0, 1), repeat=grid.ndim):
+            cells = path[:-1] + steps * np.array(corner)
+            cut = grid[tuple(cells.T)]
+            if cut.any():
+                i = int(np.argmax(cut))
+                return (
+                    f"step {i}: {tuple(path[i])} -> {tuple(path[i + 1])} cuts the corner of "
+                    f"blocked cell {tuple(cells[i])}"
+                )
+    return None
+
+
+def assert_valid_grid_path(grid, path, start, goal, corner_cutting=False) -> None:
+    """Assert that `path` runs from start to goal over free cells by legal moves."""
+    problem = grid_path_problem(grid, path, start, goal, corner_cutting)
+    assert problem is None, problem
+
+
+def path_cost(path) -> float:
+    """Sum of the Euclidean step lengths of an (N, d) path."""
+    steps = np.diff(np.asarray(path, dtype=float), axis=0)
+    return float(np.linalg.norm(steps, axis=1).sum())
+
+
+def reference_cost(grid, start, goal, corner_cutting=False) -> float:
+    """Optimal cost by scipy's Dijkstra on an explicitly built move graph; inf if unreachable."""
+    grid = np.asarray(grid, dtype=bool)
+    start, goal = tuple(start), tuple(goal)
+    if grid[start] or grid[goal]:
+        return float("inf")
+    distances = dijkstra(
+        move_graph(grid, corner_cutting),
+        directed=False,
+        indices=np.ravel_multi_index(start, grid.shape),
+    )
+    return float(distances[np.ravel_multi_index(goal, grid.shape)])
+
+
+def move_graph(grid, corner_cutting=False) -> csr_array:
+    """Sparse matrix of the legal moves between cells (flat C-order indices), one direction each."""
+    grid = np.asarray(grid, dtype=bool)
+    free = ~grid
+    index = np.arange(grid.size).reshape(grid.shape)
+    sources, targets, weights = [], [], []
+    for offset in _half_neighbourhood(grid.ndim):
+        corners = (
+            [np.zeros_like(offset), offset]
+            if corner_cutting
+            else [offset * np.array(c) for c in itertools.product((0, 1), repeat=grid.ndim)]
+        )
+        legal = np.logical_and.reduce([free[_window(grid.shape, offset, c)] for c in corners])
+        sources.append(index[_window(grid.shape, offset, np.zeros_like(offset))][legal])
+        targets.append(index[_window(grid.shape, offset, offset)][legal])
+        weights.append(np.full(int(legal.sum()), np.linalg.norm(offset)))
+    return csr_array(
+        (np.concatenate(weights), (np.concatenate(sources), np.concatenate(targets))),
+        shape=(grid.size, grid.size),
+    )
+
+
+def _half_neighbourhood(ndim: int) -> list[np.ndarray]:
+    """One offset of each +-pair of the 8 (2D) or 26 (3D) neighbour offsets."""
+    zero = (0,) * ndim
+    return [
+        np.array(offset)
+        for offset in itertools.product((-1, 0, 1), repeat=ndim)
+        if offset > zero  # lexicographic: the first nonzero component is +1
+    ]
+
+
+def _window(shape, offset, shift) -> tuple[slice, ...]:
+    """Slices selecting cell u + shift for every cell u whose neighbour u + offset is in bounds."""
+    return tuple(slice(max(0, -o) + s, n - max(0, o) + s) for n, o, s in zip(shape, offset, shift))
