@@ -5,6 +5,7 @@ pub mod error;
 pub mod grid;
 pub mod path;
 pub mod search;
+pub mod smooth;
 
 #[cfg(feature = "python")]
 mod py;

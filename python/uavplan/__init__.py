@@ -1,9 +1,9 @@
 """uavplan: UAV path planning on NumPy occupancy grids, with a Rust core.
 
 Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
-cell units.
+cell units. Plotting lives in :mod:`uavplan.plot` and is imported only when asked for.
 """
-from . import maps, metrics
+from . import experiments, maps, methods, metrics, postprocess
 from ._core import OccupancyGrid
 from .planning import HEURISTICS, astar, astar_many, line_of_sight
 from .result import PlanResult
@@ -14,8 +14,11 @@ __all__ = [
     "PlanResult",
     "astar",
     "astar_many",
+    "experiments",
     "line_of_sight",
     "maps",
+    "methods",
     "metrics",
+    "postprocess",
 ]
 __version__ = "0.1.0"

@@ -61,3 +61,16 @@ def line_of_sight(grid: ArrayLike, a: Sequence[float], b: Sequence[float], corne
 def path_length(path: npt.NDArray[np.float64]) -> float: ...
 def turning_angle(path: npt.NDArray[np.float64]) -> float: ...
 def squared_distance_to_obstacles(grid: ArrayLike) -> npt.NDArray[np.float32]: ...
+def prune_floyd(
+    grid: ArrayLike, path: npt.NDArray[np.float64], corner_cutting: bool = False, clearance: float = 0.0
+) -> npt.NDArray[np.float64]: ...
+
+# (points, control_points, collision_free, repairs, fallback, length, max_curvature)
+def bspline(
+    grid: ArrayLike,
+    waypoints: npt.NDArray[np.float64],
+    samples_per_segment: int = 20,
+    corner_cutting: bool = False,
+    clearance: float = 0.0,
+    max_repairs: int = 50,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float]: ...

@@ -3,6 +3,7 @@
 mod convert;
 mod geometry;
 mod grid;
+mod path;
 mod search;
 
 use crate::error::CoreError;
@@ -30,5 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         geometry::squared_distance_to_obstacles,
         m
     )?)?;
+    m.add_function(wrap_pyfunction!(path::prune_floyd, m)?)?;
+    m.add_function(wrap_pyfunction!(path::bspline, m)?)?;
     Ok(())
 }

@@ -1,0 +1,273 @@
+"""The paper's method 1 on 2D grids: traditional A* and the improved pipeline (obstacle-ratio
+heuristic with dynamic weight, five-direction search, improved Floyd pruning, cubic B-spline).
+
+Every stage is kept in the returned :class:`MethodResult` with its own metrics, so that tables,
+ablations and figures read one object. What is timed: ``time_s`` of the raw stage is the
+search time measured inside Rust (``PlanResult.elapsed_s``: the search, including the grid's
+move table and, for the obstacle ratio, its obstacle-count table when the grid has not been
+searched before); later stages add the wall-clock time of the ``prune_floyd`` and ``bspline``
+calls. Converting a NumPy map into an :class:`OccupancyGrid` is not timed.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Optional, Sequence
+
+import numpy as np
+
+from . import _core
+from ._core import OccupancyGrid
+from .metrics import path_length, turning_angle
+from .planning import astar
+from .postprocess import SmoothResult, bspline, prune_floyd
+from .result import PlanResult
+
+__all__ = [
+    "PAPER_DIRECTIONS",
+    "Improvements",
+    "MethodResult",
+    "StageMetrics",
+    "goal_angle",
+    "improved_2d",
+    "kept_directions",
+    "traditional_2d",
+]
+
+# Table 1's numbering O1..O8 of the eight 2D moves (x right, y up; O2 = +y).
+PAPER_DIRECTIONS = ((-1, 1), (0, 1), (1, 1), (-1, 0), (1, 0), (-1, -1), (0, -1), (1, -1))
+
+
+@dataclass(frozen=True)
+class StageMetrics:
+    """The paper's measurements of one stage of a planner (Tables 2 and 3).
+
+    ``time_s`` is cumulative: the search time plus the time of every post-processing stage up
+    to and including this one. ``length`` (Euclidean, cell units) and ``turning_angle_deg`` (sum
+    of absolute heading changes) are of this stage's path; NaN when no path was found.
+    ``expanded`` and ``fallback_used`` (the five-direction search failed and the full
+    neighbourhood was searched too) describe the search; ``status`` is the search's status.
+    """
+
+    time_s: float
+    length: float
+    turning_angle_deg: float
+    expanded: int
+    points: int
+    fallback_used: bool
+    status: str
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One planner run with every stage kept.
+
+    ``raw`` is the grid path as float (N, 2); ``pruned`` the Floyd waypoints (None when not
+    pruned); ``smooth`` the B-spline result (None when not smoothed); ``trajectory`` the final
+    path (smoothed points, else pruned, else raw). ``metrics`` maps each stage that ran, in
+    order, among "raw", "pruned", "smooth", to its :class:`StageMetrics` (a plain dict, so that
+    results pickle; treat it as read-only); ``final`` is the last.
+    """
+
+    method: str
+    search: PlanResult = field(repr=False)
+    raw: np.ndarray = field(repr=False)
+    pruned: Optional[np.ndarray] = field(repr=False)
+    smooth: Optional[SmoothResult] = field(repr=False)
+    trajectory: np.ndarray = field(repr=False)
+    metrics: Mapping[str, StageMetrics]
+
+    @property
+    def found(self) -> bool:
+        return self.search.found
+
+    @property
+    def status(self) -> str:
+        return self.search.status
+
+    @property
+    def fallback_used(self) -> bool:
+        return self.search.fallback_used
+
+    @property
+    def final(self) -> StageMetrics:
+        """Metrics of the final trajectory: what the paper's tables report for this planner."""
+        return self.metrics[next(reversed(self.metrics))]
+
+
+@dataclass(frozen=True)
+class Improvements:
+    """Which of method 1's improvements :func:`improved_2d` applies; the paper uses all five.
+    An instance's fields are :func:`improved_2d` keywords (``improved_2d(g, s, t,
+    **dataclasses.asdict(imp))``); with all off the pipeline is the traditional A*."""
+
+    obstacle_factor: bool = True
+    dynamic_weight: bool = True
+    five_direction: bool = True
+    prune: bool = True
+    smooth: bool = True
+
+
+def traditional_2d(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    heuristic: str = "euclidean",
+    corner_cutting: bool = False,
+) -> MethodResult:
+    """The paper's baseline: plain A* (f = g + h), all eight neighbours, no post-processing.
+    Its metrics are those of the raw grid path, as in the paper's "Traditional" rows (turning
+    angles are multiples of 45 degrees)."""
+    occupancy = _occupancy(grid)
+    search = astar(occupancy, start, goal, heuristic=heuristic, corner_cutting=corner_cutting)
+    return _assemble("traditional", search, None, None, 0.0, 0.0)
+
+
+def improved_2d(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    heuristic: str = "euclidean",
+    obstacle_factor: bool = True,
+    dynamic_weight: bool = True,
+    five_direction: bool = True,
+    strict: bool = False,
+    prune: bool = True,
+    smooth: bool = True,
+    samples_per_segment: int = 20,
+    clearance: float = 0.0,
+    corner_cutting: bool = False,
+) -> MethodResult:
+    """Method 1: A* with f = g + w(n)(1 - ln P) h (paper eq. for f(n); ``obstacle_factor`` and
+    ``dynamic_weight`` switch the two factors), the five directions of Table 1
+    (``five_direction``; ``strict=True`` keeps the paper's "no path" when the pruned search
+    fails, otherwise the full neighbourhood is searched as a fallback), then improved Floyd
+    pruning (``prune``) and a cubic B-spline (``smooth``; of the pruned waypoints, or of the raw
+    path when not pruned). ``clearance`` and ``corner_cutting`` are passed to the
+    post-processing stages (the search takes ``corner_cutting`` too); ``samples_per_segment`` to
+    the B-spline. The defaults are the paper's method in full, with Euclidean h.
+    """
+    if strict and not five_direction:
+        raise ValueError("strict: only applies to the five-direction search; pass five_direction=True")
+    occupancy = _occupancy(grid)
+    raw = _core.search(
+        occupancy,
+        start,
+        goal,
+        heuristic=heuristic,
+        weighting="obstacle_ratio" if obstacle_factor or dynamic_weight else "constant",
+        obstacle_factor=obstacle_factor,
+        dynamic_weight=dynamic_weight,
+        corner_cutting=corner_cutting,
+        neighborhood=("five_strict" if strict else "five") if five_direction else "full",
+    )
+    search = PlanResult._from_core(raw)
+    pruned = smoothed = None
+    prune_s = smooth_s = 0.0
+    if search.found and prune:
+        clock = time.perf_counter()
+        pruned = prune_floyd(occupancy, search.path, corner_cutting=corner_cutting, clearance=clearance)
+        prune_s = time.perf_counter() - clock
+    if search.found and smooth:
+        clock = time.perf_counter()
+        smoothed = bspline(
+            occupancy,
+            search.path if pruned is None else pruned,
+            samples_per_segment=samples_per_segment,
+            corner_cutting=corner_cutting,
+            clearance=clearance,
+        )
+        smooth_s = time.perf_counter() - clock
+    return _assemble("improved", search, pruned, smoothed, prune_s, smooth_s)
+
+
+def goal_angle(offset: Sequence[float]) -> float:
+    """Table 1's angle alpha of the goal direction ``(dx, dy)``: degrees clockwise from O2
+    (+y), in [0, 360)."""
+    dx, dy = (float(v) for v in offset)
+    return math.degrees(math.atan2(dx, dy)) % 360.0
+
+
+def kept_directions(offset: Sequence[int]) -> tuple[int, ...]:
+    """Table 1 as the search implements it: the numbers (1..8) of the directions O1..O8 that a
+    node expands when the goal lies at the integer ``offset`` (dx, dy) from it, max(|dx|, |dy|)
+    >= 2.
+
+    Measured, not recomputed: for each direction the search runs on a grid where that is the
+    start's only free neighbour (corner cutting on, so a lone diagonal neighbour is reachable);
+    the neighbour is generated exactly when the five-direction rule keeps its direction.
+    """
+    dx, dy = (int(v) for v in offset)
+    if max(abs(dx), abs(dy)) < 2:
+        raise ValueError(f"offset: the goal must be at least 2 cells away on some axis, got {(dx, dy)}")
+    start = (1 + max(0, -dx), 1 + max(0, -dy))
+    goal = (start[0] + dx, start[1] + dy)
+    kept = []
+    for number, (ox, oy) in enumerate(PAPER_DIRECTIONS, 1):
+        grid = np.zeros((abs(dx) + 3, abs(dy) + 3), dtype=bool)
+        for nx, ny in PAPER_DIRECTIONS:
+            grid[start[0] + nx, start[1] + ny] = (nx, ny) != (ox, oy)
+        probe = _probe(grid, start, goal)
+        if probe.generated == 2:
+            kept.append(number)
+    return tuple(kept)
+
+
+def _probe(grid: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> PlanResult:
+    """Two expansions of the strict five-direction search: the start and, if any was generated,
+    one neighbour."""
+    raw = _core.search(
+        grid, start, goal, heuristic="euclidean", neighborhood="five_strict", corner_cutting=True, max_expansions=2
+    )
+    return PlanResult._from_core(raw)
+
+
+def _occupancy(grid: Any) -> OccupancyGrid:
+    """The grid as an :class:`OccupancyGrid`, converted once for the search and both
+    post-processing stages."""
+    occupancy = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
+    if occupancy.ndim != 2:
+        raise ValueError(f"grid: method 1 plans on 2D grids [x, y], got a grid of shape {occupancy.shape}")
+    return occupancy
+
+
+def _assemble(
+    method: str,
+    search: PlanResult,
+    pruned: Optional[np.ndarray],
+    smoothed: Optional[SmoothResult],
+    prune_s: float,
+    smooth_s: float,
+) -> MethodResult:
+    raw = search.path.astype(np.float64)
+    raw.flags.writeable = False
+    stages = {"raw": (raw, search.elapsed_s)}
+    if pruned is not None:
+        stages["pruned"] = (pruned, search.elapsed_s + prune_s)
+    if smoothed is not None:
+        stages["smooth"] = (smoothed.points, search.elapsed_s + prune_s + smooth_s)
+    metrics = {
+        name: StageMetrics(
+            time_s=elapsed,
+            length=path_length(path) if search.found else math.nan,
+            turning_angle_deg=turning_angle(path) if search.found else math.nan,
+            expanded=search.expanded,
+            points=len(path),
+            fallback_used=search.fallback_used,
+            status=search.status,
+        )
+        for name, (path, elapsed) in stages.items()
+    }
+    trajectory = next(reversed(stages.values()))[0]
+    return MethodResult(
+        method=method,
+        search=search,
+        raw=raw,
+        pruned=pruned,
+        smooth=smoothed,
+        trajectory=trajectory,
+        metrics=metrics,
+    )

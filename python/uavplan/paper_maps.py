@@ -1,0 +1,117 @@
+"""The 2D block-obstacle maps of method 1's experiments (paper, Tables 2 and 3) and a seeded
+generator of such maps for statistics.
+
+A map is a bool array indexed ``[x, y]`` (True = blocked) of axis-aligned rectangular blocks,
+with the start in the corner ``(0, 0)`` and the goal in the opposite corner
+``(size - 1, size - 1)``, as in the paper's figures. The paper does not publish its maps, so
+these are our own: drawn once from fixed seeds chosen before any result was looked at, never
+tuned toward the paper's figures (docs/interpretation.md, Method 1).
+"""
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from .planning import astar, line_of_sight
+
+__all__ = ["PAPER_SIZES", "PAPER_KINDS", "paper_2d", "random_2d"]
+
+PAPER_SIZES = (20, 30, 40, 50)
+PAPER_KINDS = ("simple", "complex")
+
+# Highest accepted block coverage: beyond about half the cells, reachable corner-to-corner block
+# maps become too rare for the regenerate-until-reachable rule.
+_MAX_DENSITY = 0.5
+# Maps drawn from one seed's stream before giving up on reachability.
+_MAX_DRAWS = 1000
+
+
+def paper_2d(size: int, kind: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """One of the eight fixed maps of Tables 2 and 3: ``size`` in {20, 30, 40, 50}, ``kind`` in
+    {"simple", "complex"}. Returns ``(grid, start, goal)``.
+
+    "simple": few large blocks (sides 2 to max(3, size // 5)) covering about 15 % of the cells;
+    "complex": many small blocks (sides 1 to max(2, size // 10)) covering about 30 %. Each map is
+    the first one of the seed stream ``(2024, size, 0 | 1)`` on which the goal is reachable and
+    the straight start-goal segment is blocked (so that there is something to plan); the same
+    call always returns the same map.
+    """
+    if isinstance(size, bool) or not isinstance(size, numbers.Integral) or size not in PAPER_SIZES:
+        raise ValueError(f"size: expected one of {', '.join(map(str, PAPER_SIZES))}, got {size!r}")
+    if kind not in PAPER_KINDS:
+        raise ValueError(f"kind: expected 'simple' or 'complex', got {kind!r}")
+    size = int(size)
+    if kind == "simple":
+        density, sides = 0.15, (2, max(3, size // 5))
+    else:
+        density, sides = 0.30, (1, max(2, size // 10))
+    rng = np.random.default_rng([2024, size, PAPER_KINDS.index(kind)])
+    return _reachable_map(size, density, sides, rng, what=f"paper_2d({size}, {kind!r})", obstructed=True)
+
+
+def random_2d(size: int, density: float, seed: int) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """A seeded block map like :func:`paper_2d`'s: ``size`` x ``size`` cells, blocks with sides 1
+    to max(2, size // 8) placed uniformly until they cover at least ``density`` of the cells
+    (0 <= density <= 0.5; blocks never cover the start or the goal corner). A map whose goal is
+    unreachable (8-connected, no corner cutting) is replaced by the next one of the same seed's
+    stream, so a seed always gives the same reachable map. Returns ``(grid, start, goal)``.
+    """
+    if isinstance(size, bool) or not isinstance(size, numbers.Integral):
+        raise TypeError(f"size: expected an integer, got {type(size).__name__}")
+    if size < 4:
+        raise ValueError(f"size: expected an integer >= 4, got {size}")
+    if isinstance(density, bool) or not isinstance(density, numbers.Real):
+        raise TypeError(f"density: expected a number, got {type(density).__name__}")
+    if not 0.0 <= density <= _MAX_DENSITY:
+        raise ValueError(f"density: expected a block coverage in [0, {_MAX_DENSITY}], got {density!r}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+    size = int(size)
+    rng = np.random.default_rng(int(seed))
+    return _reachable_map(
+        size,
+        float(density),
+        (1, max(2, size // 8)),
+        rng,
+        what=f"random_2d({size}, {density}, {seed})",
+        obstructed=False,
+    )
+
+
+def _reachable_map(
+    size: int,
+    density: float,
+    sides: tuple[int, int],
+    rng: np.random.Generator,
+    what: str,
+    obstructed: bool,
+) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """The first map of ``rng``'s stream whose goal is reachable (and, if ``obstructed``, whose
+    straight start-goal segment touches a block)."""
+    start, goal = (0, 0), (size - 1, size - 1)
+    for _ in range(_MAX_DRAWS):
+        grid = _block_map(size, density, sides, rng)
+        if obstructed and line_of_sight(grid, start, goal):
+            continue
+        if astar(grid, start, goal).found:
+            grid.flags.writeable = False
+            return grid, start, goal
+    raise RuntimeError(f"{what}: no suitable map among the first {_MAX_DRAWS} of the seed stream")
+
+
+def _block_map(size: int, density: float, sides: tuple[int, int], rng: np.random.Generator) -> np.ndarray:
+    """Rectangles with sides uniform in ``sides`` (inclusive) at uniform positions, skipping any
+    that would cover a corner cell (0, 0) or (size - 1, size - 1), until the blocked share
+    reaches ``density``."""
+    grid = np.zeros((size, size), dtype=bool)
+    target = int(np.ceil(density * size * size))
+    low, high = sides[0], min(sides[1], size - 1)
+    while np.count_nonzero(grid) < target:
+        w, h = rng.integers(low, high + 1, size=2)
+        x, y = rng.integers(0, size - w + 1), rng.integers(0, size - h + 1)
+        covers_start = x == 0 and y == 0
+        covers_goal = x + w == size and y + h == size
+        if not (covers_start or covers_goal):
+            grid[x : x + w, y : y + h] = True
+    return grid

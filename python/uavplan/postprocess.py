@@ -1,0 +1,160 @@
+"""Path post-processing: improved Floyd pruning and cubic B-spline smoothing (paper, method 1).
+
+Both stages are path-to-path functions on an occupancy grid. Collisions follow
+:func:`uavplan.line_of_sight`: cell ``c`` is the unit square (cube) centred on ``c``; without
+``corner_cutting`` touching a blocked cell counts, with it only entering its interior does.
+
+``clearance`` (cells) tests segments against the grid inflated by it
+(:meth:`OccupancyGrid.inflate`): every cell whose centre lies within ``clearance`` of a blocked
+cell's centre counts as blocked. It is a cell-level margin, not an exact Euclidean gap. The
+inflation is done once per call; for many calls on one map pass ``grid.inflate(r)`` and
+``clearance=0``, which gives the same result. The input should itself be collision-free on the
+inflated grid (plan on it), otherwise its colliding segments are kept as they are.
+"""
+from __future__ import annotations
+
+import math
+import operator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["SmoothResult", "bspline", "prune_floyd"]
+
+
+@dataclass(frozen=True)
+class SmoothResult:
+    """Outcome of :func:`bspline`.
+
+    ``points`` is the sampled curve as a ``(K, d)`` float64 array from the first waypoint to the
+    last (both exact), or the waypoint polyline itself when ``fallback``. ``control_points`` are
+    the control points of that curve: the first and last repeated three times (clamping), plus
+    those the repair added (two per flanked corner, a corner repeated three times where it had to
+    be made sharp); for a fallback they are the waypoints. ``collision_free`` tells whether every
+    consecutive pair of ``points`` passes :func:`uavplan.line_of_sight` (with the corner rule and
+    clearance of the call); it is true unless ``fallback`` is set and the waypoint polyline itself
+    collides. ``repairs`` counts the refits. ``length`` is the polyline length of ``points``.
+    ``max_curvature`` (1/cells) is the largest analytic curvature ``|P' x P''| / |P'|^3`` at the
+    samples of curved segments; it is ``inf`` when a sharp corner turns, or when a fallback
+    polyline does.
+    """
+
+    points: np.ndarray = field(repr=False)
+    control_points: np.ndarray = field(repr=False)
+    collision_free: bool
+    repairs: int
+    fallback: bool
+    length: float
+    max_curvature: float
+
+
+def prune_floyd(
+    grid: Any,
+    path: Any,
+    *,
+    corner_cutting: bool = False,
+    clearance: float = 0.0,
+) -> np.ndarray:
+    """Remove redundant waypoints from ``path`` (paper: improved Floyd algorithm).
+
+    ``grid`` is an :class:`OccupancyGrid` or an array indexed ``[x, y]`` / ``[x, y, z]``
+    (nonzero = blocked); ``path`` is an ``(N, d)`` array of points in cell units, such as
+    ``astar(...).path``. Straight runs are merged, then each waypoint is connected to the farthest
+    later one in line of sight; this is done from the start and from the goal and the shorter
+    result (tie: fewer waypoints) is returned as a new ``(M, d)`` float64 array.
+
+    The result starts and ends at the input's end points, is never longer than the input, and
+    each of its segments passes :func:`uavplan.line_of_sight` (unless it is a segment of the
+    input that already fails it: such segments are kept unchanged). The interpreter is released
+    during the work.
+    """
+    return _core.prune_floyd(
+        grid,
+        _as_points("path", path),
+        corner_cutting=_as_bool("corner_cutting", corner_cutting),
+        clearance=_as_float("clearance", clearance),
+    )
+
+
+def bspline(
+    grid: Any,
+    waypoints: Any,
+    *,
+    samples_per_segment: int = 20,
+    corner_cutting: bool = False,
+    clearance: float = 0.0,
+    max_repairs: int = 50,
+) -> SmoothResult:
+    """Smooth ``waypoints`` into a uniform cubic B-spline whose samples never collide.
+
+    The waypoints (typically from :func:`prune_floyd`) are the control points of the paper's
+    matrix form ``P(t) = 1/6 [t^3 t^2 t 1] M [P0 P1 P2 P3]^T``, one segment per four consecutive
+    control points; the first and last are tripled so that the curve starts and ends exactly on
+    them. Each segment is sampled at ``t = 0, 1/s, ..., 1`` (``s = samples_per_segment``); a run of
+    segments whose control points all lie on one leg is a straight piece of that leg and is
+    sampled evenly along it (keeping only its end points if rounding would make the interior
+    samples collide). Every consecutive pair of returned points is checked with
+    :func:`uavplan.line_of_sight`.
+
+    Repair: where the samples collide, the corners shaping the offending segments are flanked by
+    control points on their legs at 1/4, 1/8, ... 1/2048 of the leg, which pulls the curve onto
+    the polyline there; one step further a corner is made sharp (tripled: the curve passes
+    through it along its legs, as needed where a corner-cutting leg passes exactly through the
+    corner between two blocked cells). The curve is refitted each time, up to ``max_repairs``
+    times. If it still collides, the waypoint polyline itself is returned with
+    ``fallback=True``; with a collision-free polyline and enough repairs this does not happen.
+    One waypoint gives that point; two give the straight segment. Works in 2D and 3D; the
+    interpreter is released during the work.
+    """
+    raw = _core.bspline(
+        grid,
+        _as_points("waypoints", waypoints),
+        samples_per_segment=_as_int("samples_per_segment", samples_per_segment),
+        corner_cutting=_as_bool("corner_cutting", corner_cutting),
+        clearance=_as_float("clearance", clearance),
+        max_repairs=_as_int("max_repairs", max_repairs),
+    )
+    points, control, collision_free, repairs, fallback, length, max_curvature = raw
+    points.flags.writeable = False
+    control.flags.writeable = False
+    return SmoothResult(points, control, collision_free, repairs, fallback, length, max_curvature)
+
+
+def _as_points(what: str, value: Any) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{what}: expected an (N, 2) or (N, 3) array of numbers ({e})") from None
+    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+        raise ValueError(f"{what}: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _as_int(what: str, value: Any) -> int:
+    if isinstance(value, bool):
+        raise TypeError(f"{what}: expected an integer, got bool")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{what}: expected an integer, got {type(value).__name__}") from None
+    # Beyond any meaningful count; clamped so the core sees a representable (and rejected or
+    # effectively unlimited) value instead of an OverflowError.
+    return max(-(2**62), min(n, 2**62))
+
+
+def _as_float(what: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{what}: expected a real number, got {type(value).__name__}")
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
+
+
+def _as_bool(what: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{what}: expected True or False, got {type(value).__name__}")
+    return bool(value)

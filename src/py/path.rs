@@ -1,0 +1,147 @@
+//! Bindings of the path post-processing: improved Floyd pruning and B-spline smoothing.
+//!
+//! `clearance` is applied here: the grid is inflated by it once per call (with the interpreter
+//! released) and the core runs on the inflated grid. Passing `grid.inflate(r)` with clearance 0
+//! gives the same result without repeating the inflation.
+use super::convert::{path_points, type_name};
+use super::grid::PyOccupancyGrid;
+use crate::error::Result;
+use crate::grid::{distance, OccupancyGrid};
+use crate::path::prune_floyd as floyd;
+use crate::smooth::{self, BsplineOptions};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// Improved Floyd pruning of an (N, d) float64 path; returns the (M, d) pruned path.
+#[pyfunction]
+#[pyo3(signature = (grid, path, corner_cutting=false, clearance=0.0))]
+pub fn prune_floyd<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    path: &Bound<'py, PyAny>,
+    corner_cutting: bool,
+    clearance: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let pts = points("path", path, g)?;
+    check_clearance(clearance)?;
+    let out = py.detach(|| {
+        with_clearance(g, clearance, |c| {
+            floyd::prune_floyd(c, &pts, corner_cutting)
+        })
+    })?;
+    point_array(py, &out, g.ndim())
+}
+
+/// Cubic B-spline smoothing of (N, d) float64 waypoints. Returns (points, control_points,
+/// collision_free, repairs, fallback, length, max_curvature).
+#[pyfunction]
+#[pyo3(signature = (grid, waypoints, samples_per_segment=20, corner_cutting=false,
+    clearance=0.0, max_repairs=50))]
+pub fn bspline<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    waypoints: &Bound<'py, PyAny>,
+    samples_per_segment: i64,
+    corner_cutting: bool,
+    clearance: f64,
+    max_repairs: i64,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let pts = points("waypoints", waypoints, g)?;
+    check_clearance(clearance)?;
+    let samples_per_segment = usize::try_from(samples_per_segment)
+        .ok()
+        .filter(|&s| s > 0)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "samples_per_segment: must be a positive integer, got {samples_per_segment}"
+            ))
+        })?;
+    let max_repairs = usize::try_from(max_repairs).map_err(|_| {
+        PyValueError::new_err(format!(
+            "max_repairs: must be an integer >= 0, got {max_repairs}"
+        ))
+    })?;
+    let opts = BsplineOptions {
+        samples_per_segment,
+        corner_cutting,
+        max_repairs,
+    };
+    let s = py.detach(|| with_clearance(g, clearance, |c| smooth::bspline(c, &pts, &opts)))?;
+    let d = g.ndim();
+    (
+        point_array(py, &s.points, d)?,
+        point_array(py, &s.control_points, d)?,
+        s.collision_free,
+        s.repairs,
+        s.fallback,
+        s.length,
+        s.max_curvature,
+    )
+        .into_pyobject(py)
+}
+
+/// Runs `work` on `grid`, or on `grid` inflated by `clearance` when it is positive.
+fn with_clearance<T>(
+    grid: &OccupancyGrid,
+    clearance: f64,
+    work: impl FnOnce(&OccupancyGrid) -> Result<T>,
+) -> Result<T> {
+    if clearance > 0.0 {
+        work(&distance::inflate(grid, clearance)?)
+    } else {
+        work(grid)
+    }
+}
+
+fn check_clearance(clearance: f64) -> PyResult<()> {
+    if clearance.is_finite() && clearance >= 0.0 {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "clearance: must be a finite number >= 0 (cells), got {clearance}"
+        )))
+    }
+}
+
+/// The points of an (N, d) float64 array argument `what`, with d the grid's dimension. Range
+/// and finiteness are checked by the core.
+fn points(what: &str, obj: &Bound<'_, PyAny>, grid: &OccupancyGrid) -> PyResult<Vec<[f64; 3]>> {
+    let nd = grid.ndim();
+    let arr: PyReadonlyArray2<'_, f64> = obj.extract().map_err(|_| {
+        let shape = obj
+            .getattr("shape")
+            .and_then(|s| s.repr())
+            .map(|r| format!(" of shape {r}"))
+            .unwrap_or_default();
+        let dtype = obj
+            .getattr("dtype")
+            .and_then(|s| s.str())
+            .map(|r| format!(" with dtype {r}"))
+            .unwrap_or_default();
+        PyTypeError::new_err(format!(
+            "{what}: expected an (N, {nd}) float64 NumPy array, got {}{shape}{dtype}",
+            type_name(obj)
+        ))
+    })?;
+    let (pts, d) = path_points(what, &arr)?;
+    if d != nd {
+        return Err(PyValueError::new_err(format!(
+            "{what}: has {d} coordinates per point but the grid is {nd}D; expected an (N, {nd}) array"
+        )));
+    }
+    Ok(pts)
+}
+
+/// An (M, d) float64 array of points.
+fn point_array<'py>(py: Python<'py>, pts: &[[f64; 3]], d: usize) -> PyResult<Bound<'py, PyAny>> {
+    let flat: Vec<f64> = pts.iter().flat_map(|p| p[..d].iter().copied()).collect();
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape([pts.len(), d])?
+        .into_any())
+}

@@ -1,0 +1,5 @@
+//! Smoothing: waypoint polyline to flyable curve, collision-checked and repaired.
+pub mod bspline;
+mod repair;
+
+pub use bspline::{bspline, BsplineOptions, Smoothed};
