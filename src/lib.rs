@@ -2,6 +2,7 @@
 //! post-processing and metrics. Nothing in here knows about Python except `py`, which is
 //! compiled only with the "python" feature.
 pub mod error;
+pub mod field;
 pub mod grid;
 pub mod path;
 pub mod search;

@@ -506,8 +506,10 @@ def test_reproduce_writes_csvs_and_figures(tmp_path):
 
 
 def test_reproduce_rejects_unknown_reports(tmp_path):
-    with pytest.raises(ValueError, match="tables: unknown report '4'"):
-        experiments.reproduce(["1", "4"])
+    with pytest.raises(ValueError, match="tables: unknown report '12'"):
+        experiments.reproduce(["1", "12"])
+    with pytest.raises(ValueError, match="tables: unknown method-1 report '4'"):
+        experiments.reproduce_tables(["1", "4"])
     with pytest.raises(ValueError, match="tables: no report"):
         experiments.reproduce([])
     (tmp_path / "file").write_text("")

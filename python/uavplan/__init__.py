@@ -3,7 +3,7 @@
 Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
 cell units. Plotting lives in :mod:`uavplan.plot` and is imported only when asked for.
 """
-from . import experiments, maps, methods, metrics, postprocess
+from . import experiments, fusion, maps, methods, metrics, postprocess
 from ._core import OccupancyGrid
 from .planning import HEURISTICS, astar, astar_many, line_of_sight
 from .result import PlanResult
@@ -15,6 +15,7 @@ __all__ = [
     "astar",
     "astar_many",
     "experiments",
+    "fusion",
     "line_of_sight",
     "maps",
     "methods",

@@ -74,3 +74,29 @@ def bspline(
     clearance: float = 0.0,
     max_repairs: int = 50,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float]: ...
+
+# Method 2 (uavplan.fusion wraps these; ``config`` is a uavplan.fusion.FusionConfig).
+def validate_fusion_config(config: Any) -> None: ...
+def polyline_optimise(
+    grid: ArrayLike,
+    path: npt.NDArray[np.float64],
+    safety_distance: float = 4.0,
+    sample_interval: float = 0.25,
+    clearance: float = 1.0,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def segment_clearances(
+    grid: ArrayLike, path: npt.NDArray[np.float64], cap: float = ...
+) -> npt.NDArray[np.float64]: ...
+
+# (potential, force, attraction, repulsion)
+def apf_field(
+    grid: ArrayLike, q: Sequence[float], target: Sequence[float], obstacles: npt.NDArray[np.float64], config: Any
+) -> tuple[float, npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+
+# (plan, outcomes): plan = (status, grid path, expanded, generated, elapsed_s, stages or None);
+# each outcome = (status, trajectory, times, iterations, path_length, min_clearance_cells,
+# min_clearance_obstacles, apf_activations, apf_iterations, local_minima, oscillations, escapes,
+# escape_failures, collisions, obstacle_positions, elapsed_s)
+def fusion_run(
+    grid: ArrayLike, start: Sequence[int], goal: Sequence[int], scenarios: Sequence[Sequence[Any]], config: Any
+) -> tuple[tuple[Any, ...], list[tuple[Any, ...]]]: ...

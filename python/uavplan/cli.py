@@ -66,7 +66,11 @@ def _parser() -> argparse.ArgumentParser:
     plan.set_defaults(run=_plan)
 
     rep = sub.add_parser("reproduce", help="reproduce the paper's tables as markdown, CSV and PNG figures")
-    rep.add_argument("--tables", default="1,2,3", help="comma-separated table numbers (default: all available)")
+    rep.add_argument(
+        "--tables",
+        default="all",
+        help="comma-separated table numbers 1-11 and/or report names (default: all)",
+    )
     rep.add_argument("--out", type=Path, default=None, help="directory for CSV files and PNG figures")
     rep.add_argument("--quiet", action="store_true", help="no progress output")
     rep.set_defaults(run=_reproduce)

@@ -43,6 +43,7 @@ __all__ = [
     "ablation",
     "best_of",
     "reproduce",
+    "reproduce_tables",
     "statistics",
     "table1",
     "table2",
@@ -281,8 +282,45 @@ def ablation(
     )
 
 
-def reproduce(tables: Iterable[Union[str, int]], out: Optional[Union[str, os.PathLike]] = None, progress: bool = True) -> str:
-    """The requested reports as markdown: table numbers "1", "2", "3" (or ints), "stats"
+def reproduce(tables: Iterable[Union[str, int]] = ("all",), out: Optional[Union[str, os.PathLike]] = None, progress: bool = True) -> str:
+    """Every requested report of the three methods as markdown, in the order given: the paper's
+    table numbers 1 to 11 (str or int), the beyond-the-paper reports of each method (method 1:
+    "stats", "ablation"; method 2 and 3: see their modules' ``REPORTS``), or "all" (Tables 1-11,
+    then every beyond-the-paper report). With ``out`` (a directory) each method also writes its
+    CSV files and PNG figures there. Backs ``uavplan reproduce``.
+    """
+    hooks = _report_hooks()
+    requested = [tables] if isinstance(tables, (str, int)) else list(tables)
+    names: list[str] = []
+    for item in requested:
+        name = str(item).strip().lower()
+        expanded = [n for group, _ in hooks for n in group if n.isdigit()] if name == "all" else [name]
+        if name == "all":
+            expanded += [n for group, _ in hooks for n in group if not n.isdigit()]
+        for n in expanded:
+            if not any(n in group for group, _ in hooks):
+                accepted = ", ".join(["all"] + [n for group, _ in hooks for n in group])
+                raise ValueError(f"tables: unknown report {item!r}; accepted: {accepted}")
+            if n not in names:
+                names.append(n)
+    if not names:
+        raise ValueError("tables: no report requested; accepted: all, or table numbers 1-11")
+    parts = []
+    for name in names:
+        hook = next(h for group, h in hooks if name in group)
+        parts.append(hook([name], out=out, progress=progress).strip())
+    return "\n\n".join(parts) + "\n"
+
+
+def _report_hooks() -> list[tuple[tuple[str, ...], Callable[..., str]]]:
+    """(report names, hook) of each method; methods 2 and 3 are imported only when asked for."""
+    from . import fusion_experiments
+
+    return [(REPORTS, reproduce_tables), (fusion_experiments.REPORTS, fusion_experiments.reproduce_tables)]
+
+
+def reproduce_tables(tables: Iterable[Union[str, int]], out: Optional[Union[str, os.PathLike]] = None, progress: bool = True) -> str:
+    """The requested method-1 reports as markdown: table numbers "1", "2", "3" (or ints), "stats"
     (:func:`statistics` with its defaults) and "ablation" (:func:`ablation` with its defaults),
     in the order given. With ``out`` (a directory, created if missing) also writes one CSV per
     report (``table1.csv`` .. ``table3.csv``, ``statistics.csv``, ``ablation.csv``) and the
@@ -555,10 +593,7 @@ def _report_names(tables: Iterable[Union[str, int]]) -> list[str]:
     for item in tables:
         name = str(item).strip().lower()
         if name not in REPORTS:
-            raise ValueError(
-                f"tables: unknown report {item!r}; accepted: {', '.join(REPORTS)} "
-                "(tables 4-11 belong to methods 2 and 3, not reproduced here yet)"
-            )
+            raise ValueError(f"tables: unknown method-1 report {item!r}; accepted: {', '.join(REPORTS)}")
         if name not in names:
             names.append(name)
     if not names:

@@ -1,6 +1,7 @@
 //! The binding layer, the only code that knows about Python: extract and validate arguments,
 //! release the interpreter around the core, convert results into NumPy arrays.
 mod convert;
+mod fusion;
 mod geometry;
 mod grid;
 mod path;
@@ -33,5 +34,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?)?;
     m.add_function(wrap_pyfunction!(path::prune_floyd, m)?)?;
     m.add_function(wrap_pyfunction!(path::bspline, m)?)?;
+    m.add_function(wrap_pyfunction!(fusion::polyline_optimise, m)?)?;
+    m.add_function(wrap_pyfunction!(fusion::apf_field, m)?)?;
+    m.add_function(wrap_pyfunction!(fusion::fusion_run, m)?)?;
+    m.add_function(wrap_pyfunction!(fusion::validate_fusion_config, m)?)?;
+    m.add_function(wrap_pyfunction!(fusion::segment_clearances, m)?)?;
     Ok(())
 }

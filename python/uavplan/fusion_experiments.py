@@ -1,0 +1,595 @@
+"""The paper's tables for method 2 (Tables 4-7), re-run on our maps beside the paper's values,
+and two studies beyond the paper: statistics over seeded moving-obstacle scenarios, and the
+traditional against the improved potential field on the same scenarios.
+
+Every function returns the :class:`uavplan.experiments.Table` of method 1's experiments.
+:func:`reproduce_tables` is the hook behind ``uavplan reproduce`` for tables 4 to 7.
+
+What is counted (docs/interpretation.md, method 2): "Improved A*" is method 1 alone
+(:func:`uavplan.methods.improved_2d`); its path length is that of its final (B-spline)
+trajectory and its iterations are its A* expansions. "Fusion" is this method on the same static
+map (no moving obstacle, as the paper's tables give no obstacle scenario): its path length is the
+flown trajectory's and its iterations are simulation steps (each at most l = 0.2 long). The
+paper's fusion iterations equal its path length / 0.2 to within one step on 7 of 8 maps, which is
+why we read them as steps; its improved-A* iterations match no such relation and are read as
+search iterations.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Iterable, Optional, Sequence, Union
+
+import numpy as np
+
+from .experiments import Table
+from .fusion import (
+    FusionConfig,
+    FusionResult,
+    random_scenarios,
+    run_fusion,
+    run_fusion_many,
+)
+from .methods import MethodResult, improved_2d
+from .paper_maps import PAPER_KINDS, PAPER_SIZES, paper_2d
+
+__all__ = [
+    "FIELD_VARIANTS",
+    "PAPER_TABLE5",
+    "PAPER_TABLE6",
+    "PAPER_TABLE7",
+    "REPORTS",
+    "apf_comparison",
+    "claims",
+    "comparison",
+    "reproduce_tables",
+    "statistics",
+    "table4",
+    "table5",
+    "table6",
+    "table7",
+]
+
+# Paper, Table 5: (parameter, FusionConfig field, value).
+PAPER_TABLE5 = (
+    ("Attractive gain k", "attractive_gain", 30.0),
+    ("Repulsive gain m", "repulsive_gain", 10.0),
+    ("Obstacle influence distance p0", "influence_distance", 4.0),
+    ("Step size l", "step", 0.2),
+    ("Maximum iterations", "max_iterations", 1000),
+    ("Smoothing factor a", "smoothing", 0.7),
+)
+
+# Paper, Tables 6 (simple maps) and 7 (complex maps): per map size, (path length / m,
+# iterations) of the improved A* and of the fusion. As in Tables 2 and 3, the paper's second
+# rows lack their map-size cell; they are read as the fusion's length and iterations.
+PAPER_TABLE6 = (
+    (20, (33.301, 174), (31.153, 156)),
+    (30, (49.635, 404), (47.692, 238)),
+    (40, (61.062, 548), (60.268, 301)),
+    (50, (74.360, 856), (73.207, 366)),
+)
+PAPER_TABLE7 = (
+    (20, (33.247, 152), (30.363, 144)),
+    (30, (52.116, 340), (48.590, 243)),
+    (40, (67.333, 536), (64.900, 324)),
+    (50, (81.712, 977), (77.204, 386)),
+)
+
+# The paper's two claims about Tables 6 and 7 (largest reductions, in %).
+PAPER_CLAIMS = {"length": 8.67, "iterations": 60.49}
+
+# The fields :func:`apf_comparison` puts side by side: (label, FusionConfig changes).
+FIELD_VARIANTS = (
+    ("Traditional APF", {"field": "traditional"}),
+    ("Improved APF (w = p0)", {"field": "improved"}),
+    ("Improved APF, literal (w = 1)", {"field": "improved", "repulsion_width": 1.0}),
+)
+
+# Names :func:`reproduce_tables` accepts, in report order.
+REPORTS = ("4", "5", "6", "7", "claims", "fusion_stats", "apf")
+
+_TABLE4 = (
+    (
+        "Build the grid map and initialize the start and goal positions.",
+        "uavplan.fusion.run_fusion(grid, start, goal, obstacles, config): the grid becomes an OccupancyGrid once",
+        "Start and goal are free cells; moving obstacles are MovingObstacle scripts (bounce or loop), seeded by random_obstacles.",
+    ),
+    (
+        "Run the improved A* to obtain a global path.",
+        "Rust field::fusion::plan_global -> search::astar with Weighting::DistanceRatio (uavplan.fusion.global_plan)",
+        "f = g + w(n)(1 + r/R) h, Euclidean h, 8 neighbours, no corner cutting; w(n) of method 1.",
+    ),
+    (
+        "Apply polyline optimization to smooth the global path.",
+        "Rust path::polyline::polyline_optimise (uavplan.fusion.polyline_optimise / polyline_stages)",
+        "Stage 1 drops nodes within d of the last kept node, stage 2 pushes nodes toward clearance c, stage 3 repeats stage 1 from the goal.",
+    ),
+    (
+        "While the UAV moves, check distances to obstacles in real time.",
+        "Rust field::fusion::Sim::update_mode, every iteration",
+        "Distance from the UAV to every moving disc's surface at the iteration's start.",
+    ),
+    (
+        "If the distance is below the safety threshold, switch to the improved APF to compute attractive and repulsive forces.",
+        "Rust Sim::field_motion -> potential::FieldParams::evaluate (uavplan.fusion.apf_field)",
+        "Attraction to a look-ahead point on the path (kept within 1/alpha), repulsion from the nearest blocked cell and every disc within p0.",
+    ),
+    (
+        "Update the local path and continue moving toward the goal.",
+        "Rust Sim::choose (admissible step), Sim::follow_motion (rejoin), Sim::watch_stall + Sim::escape (local minima, oscillation)",
+        "A step is taken only if it touches no blocked cell and keeps the margin from every disc; a detour is replanned when stuck.",
+    ),
+    (
+        "If the goal is reached, stop; otherwise, return to step 4.",
+        "Rust Sim::run",
+        "Stops at the goal (status 'reached') or after max_iterations (status 'iteration_limit').",
+    ),
+)
+
+
+def table4() -> Table:
+    """Table 4: the fusion's seven steps as implemented, each with the function that does it."""
+    rows = tuple((i, op, impl, note) for i, (op, impl, note) in enumerate(_TABLE4, 1))
+    return Table(
+        title="Table 4: the fusion algorithm's steps and where they are implemented",
+        columns=("Step", "Operation (paper)", "Implementation", "What it does here"),
+        rows=rows,
+        notes=("Rust paths are modules of the core (src/); all of steps 2-7 run in Rust with the interpreter released.",),
+    )
+
+
+def table5(config: FusionConfig = FusionConfig()) -> Table:
+    """Table 5: the paper's parameters beside the values used, and every parameter we chose."""
+    rows = [(label, value, getattr(config, name), "paper, Table 5") for label, name, value in PAPER_TABLE5]
+    width = config.influence_distance if config.repulsion_width is None else config.repulsion_width
+    ours = (
+        ("Decay factor alpha (1/cells)", config.decay, "not in the paper; 1/alpha = 4 cells bounds the attraction's reach"),
+        ("Look-ahead distance (cells)", config.look_ahead, "attraction target on the path; kept below 1/alpha"),
+        ("Safety threshold (cells)", config.safety_threshold, "distance to a moving obstacle's surface that switches on the field"),
+        ("Repulsion smoothing width w (cells)", width, "exponent -((p0 - rho)/w)^2; the paper's literal formula is w = 1"),
+        ("Step margin from moving obstacles (cells)", config.obstacle_margin, "kept by every step"),
+        ("UAV speed (cells/s)", config.speed, "an iteration lasts l / speed"),
+        ("Prediction horizon (s)", config.prediction_horizon, "a step's end point must stay clear that long"),
+        ("Stall window (iterations)", config.stall_window, "local-minimum and oscillation detection"),
+        ("Polyline safety distance d (cells)", config.polyline_safety_distance, "stage 1 and 3; = p0, the paper gives no value"),
+        ("Polyline sample interval r (cells)", config.polyline_sample_interval, "stage 2"),
+        ("Polyline clearance c (cells)", config.polyline_clearance, "stage 2 target distance to blocked cells"),
+        ("Global search", f"{config.heuristic} h, dynamic weight {config.dynamic_weight}", "f = g + w(n)(1 + r/R) h"),
+    )
+    rows += [(label, None, value, note) for label, value, note in ours]
+    return Table(
+        title="Table 5: parameters of the fusion (paper and ours)",
+        columns=("Parameter", "Paper", "Used", "Source / meaning"),
+        rows=tuple(rows),
+        notes=("Distances are in cells (the paper's metres: one cell = one metre); the field is 'improved' unless stated.",),
+    )
+
+
+def table6(*, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()) -> Table:
+    """Table 6: improved A* (method 1) against the fusion on the four simple maps."""
+    return comparison("simple", obstacle_scenarios=obstacle_scenarios, config=config)[0]
+
+
+def table7(*, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()) -> Table:
+    """Table 7: improved A* (method 1) against the fusion on the four complex maps."""
+    return comparison("complex", obstacle_scenarios=obstacle_scenarios, config=config)[0]
+
+
+def comparison(
+    kind: str, *, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()
+) -> tuple[Table, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
+    """Table 6 (``kind="simple"``) or 7 (``"complex"``) and the runs behind it, one
+    ``(label, grid, improved_trajectory, fusion_result)`` per map, for
+    :func:`uavplan.fusion_plot.maps_figure`. ``obstacle_scenarios`` seeded moving-obstacle
+    scenarios per map add a row of means (0: none)."""
+    if kind not in PAPER_KINDS:
+        raise ValueError(f"kind: expected 'simple' or 'complex', got {kind!r}")
+    number, paper = (6, PAPER_TABLE6) if kind == "simple" else (7, PAPER_TABLE7)
+    return _comparison(number, kind, paper, obstacle_scenarios, config)
+
+
+def claims(*, config: FusionConfig = FusionConfig()) -> Table:
+    """Whether the paper's claims on Tables 6 and 7 hold on our eight maps: the fusion's path is
+    shorter (by up to 8.67 %) and takes fewer iterations (by up to 60.49 %) than the improved
+    A*'s. Iterations are compared as the paper's tables do (fusion steps against A*
+    expansions) and, like for like, as A* expansions of both searches."""
+    pairs = []
+    for kind in PAPER_KINDS:
+        for size in PAPER_SIZES:
+            grid, start, goal = paper_2d(size, kind)
+            pairs.append((improved_2d(grid, start, goal), run_fusion(grid, start, goal, config=config)))
+    length = [100.0 * (f.path_length - i.final.length) / i.final.length for i, f in pairs]
+    steps = [100.0 * (f.iterations - i.final.expanded) / i.final.expanded for i, f in pairs]
+    search = [100.0 * (f.plan.expanded - i.final.expanded) / i.final.expanded for i, f in pairs]
+    rows = []
+    for label, paper, values in (
+        ("Fusion path shorter than improved A*", -PAPER_CLAIMS["length"], length),
+        ("Fusion iterations (steps) fewer than improved A* iterations (expansions)", -PAPER_CLAIMS["iterations"], steps),
+        ("Like for like: fusion A* expansions fewer than improved A* expansions", None, search),
+    ):
+        better = sum(v < 0 for v in values)
+        best = min(values)
+        rows.append(
+            (
+                label,
+                paper,
+                best,
+                float(np.mean(values)),
+                f"{better}/{len(values)}",
+                better == len(values) and (paper is None or best <= paper),
+            )
+        )
+    return Table(
+        title="Claims of Tables 6 and 7: fusion against improved A* on our eight maps",
+        columns=("Claim", "Paper: best change %", "Ours: best change %", "Ours: mean change %", "Maps where the fusion is better", "Holds"),
+        rows=tuple(rows),
+        notes=(
+            "Change: (fusion - improved A*) / improved A*, negative = a reduction; best = the most negative over the eight maps "
+            "(the paper: 'up to 8.67 % shorter', 'up to 60.49 % fewer iterations').",
+            "Holds: the fusion is better on all eight maps and (where the paper gives a figure) its best change reaches the paper's.",
+            "Maps: uavplan.paper_maps.paper_2d for sizes 20-50, simple and complex; no moving obstacle (as in the paper's tables).",
+        ),
+    )
+
+
+def statistics(
+    *,
+    scenarios: int = 30,
+    seed: int = 0,
+    sizes: Sequence[int] = PAPER_SIZES,
+    kinds: Sequence[str] = PAPER_KINDS,
+    config: FusionConfig = FusionConfig(),
+    progress: bool = False,
+) -> Table:
+    """Beyond the paper: the fusion among moving obstacles. On every paper map, ``scenarios``
+    seeded scenarios of max(2, size // 10) random obstacles (:func:`uavplan.fusion.random_scenarios`,
+    seed ``seed``); per map and over all: success rate, collisions, clearances, time to goal, the
+    extra length over the static flight, field activations and escapes."""
+    runs = _scenario_runs(scenarios, seed, sizes, kinds, {"": config}, progress)
+    rows = []
+    groups = [(f"{size}×{size}", kind, runs[size, kind][""]) for kind in kinds for size in sizes]
+    groups.append(("all", "all", [r for per in runs.values() for r in per[""]]))
+    for label, kind, results in groups:
+        rows.append((label, kind, *_summary(results)))
+    return Table(
+        title="Statistics: the fusion among seeded moving obstacles",
+        columns=("Map size", "Kind", "Runs", "Obstacles", *_SUMMARY),
+        rows=tuple(rows),
+        notes=_scenario_notes(scenarios, seed, config),
+    )
+
+
+def apf_comparison(
+    *,
+    scenarios: int = 30,
+    seed: int = 0,
+    sizes: Sequence[int] = PAPER_SIZES,
+    kinds: Sequence[str] = PAPER_KINDS,
+    config: FusionConfig = FusionConfig(),
+    progress: bool = False,
+) -> Table:
+    """Beyond the paper: the traditional, the improved and the literally transcribed improved
+    potential field (:data:`FIELD_VARIANTS`) on the same scenarios as :func:`statistics`. Per
+    field over all maps: success, collisions, local minima, oscillation, escapes, clearance, time
+    and extra length."""
+    variants = {label: config.replace(**changes) for label, changes in FIELD_VARIANTS}
+    runs = _scenario_runs(scenarios, seed, sizes, kinds, variants, progress)
+    rows = []
+    for label in variants:
+        paired = [run for per in runs.values() for run in per[label]]
+        results = [r for r, _ in paired]
+        n = len(results)
+        counts = {key: np.array([getattr(r, key) for r in results]) for key in ("local_minima", "oscillations", "escapes", "escape_failures")}
+        rows.append(
+            (
+                label,
+                n,
+                sum(r.reached for r in results) / n,
+                sum(r.collisions for r in results),
+                float(np.mean(counts["local_minima"] > 0)),
+                float(np.mean(counts["local_minima"])),
+                float(np.mean(counts["oscillations"] > 0)),
+                float(np.mean(counts["oscillations"])),
+                float(np.mean(counts["escapes"])),
+                float(np.mean(counts["escape_failures"])),
+                float(np.mean([r.min_clearance for r in results])),
+                float(min(r.min_clearance for r in results)),
+                _mean_finite([r.time_to_goal for r in results]),
+                _mean_finite([_extra(run) for run in paired]),
+            )
+        )
+    return Table(
+        title="Traditional vs improved potential field on the same moving-obstacle scenarios",
+        columns=(
+            "Field",
+            "Runs",
+            "Success rate",
+            "Collisions",
+            "Runs with a local minimum",
+            "Local minima / run",
+            "Runs oscillating",
+            "Oscillations / run",
+            "Escapes / run",
+            "Failed escapes / run",
+            "Mean min clearance to obstacles",
+            "Min clearance to obstacles",
+            "Mean time to goal / s",
+            "Mean extra length %",
+        ),
+        rows=tuple(rows),
+        notes=_scenario_notes(scenarios, seed, config)
+        + (
+            "Local minimum: no net progress over the stall window, or a vanishing force; oscillation: a quarter of the window's "
+            "steps reversing. Each detection triggers an escape (a short replanning around the inflated obstacles); "
+            "a failed escape found no short detour and the UAV keeps to the field and the safety layer.",
+            "w = p0 is our reading of the improved repulsion; w = 1 is the paper's formula taken literally, whose repulsion is about "
+            "1e-7 of the traditional one at contact and attracts on most of (0, p0): its clearance is the safety layer's margin.",
+        ),
+    )
+
+
+def reproduce_tables(
+    tables: Iterable[Union[str, int]], out: Optional[Union[str, os.PathLike]] = None, progress: bool = True
+) -> str:
+    """The requested method-2 reports as markdown: table numbers 4 to 7 (str or int), "claims"
+    (:func:`claims`), "fusion_stats" (:func:`statistics`) and "apf" (:func:`apf_comparison`), in
+    the order given. With ``out`` (a directory, created if missing) also writes one CSV per
+    report (``table4.csv`` .. ``table7.csv``, ``fusion_claims.csv``, ``fusion_statistics.csv``,
+    ``apf_comparison.csv``) and the figures ``table6_fusion_maps_simple.png`` and
+    ``table7_fusion_maps_complex.png`` (every map with both paths)."""
+    names = _report_names(tables)
+    directory = None if out is None else Path(out)
+    if directory is not None:
+        if directory.exists() and not directory.is_dir():
+            raise ValueError(f"out: {directory} exists and is not a directory")
+        directory.mkdir(parents=True, exist_ok=True)
+    parts = []
+    for name in names:
+        _note(progress, f"method 2: report {name}")
+        runs: list = []
+        if name == "4":
+            table, stem = table4(), "table4"
+        elif name == "5":
+            table, stem = table5(), "table5"
+        elif name in ("6", "7"):
+            table, runs = comparison("simple" if name == "6" else "complex")
+            stem = f"table{name}"
+        elif name == "claims":
+            table, stem = claims(), "fusion_claims"
+        elif name == "fusion_stats":
+            table, stem = statistics(progress=progress), "fusion_statistics"
+        else:
+            table, stem = apf_comparison(progress=progress), "apf_comparison"
+        parts.append(table.to_markdown())
+        if directory is not None:
+            table.to_csv(directory / f"{stem}.csv")
+            if runs:
+                from . import fusion_plot
+
+                kind = "simple" if name == "6" else "complex"
+                figure = fusion_plot.maps_figure(runs, title=f"Table {name}: improved A* and fusion on the {kind} maps")
+                figure.savefig(directory / f"table{name}_fusion_maps_{kind}.png", dpi=120)
+    return "\n\n".join(parts) + "\n"
+
+
+# --- Tables 6 and 7 -------------------------------------------------------------------------
+
+
+def _comparison(
+    number: int, kind: str, paper: tuple, obstacle_scenarios: int, config: FusionConfig
+) -> tuple[Table, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
+    """Table ``number`` on the ``kind`` maps, and the runs behind it (for figures)."""
+    if isinstance(obstacle_scenarios, bool) or not isinstance(obstacle_scenarios, numbers.Integral) or obstacle_scenarios < 0:
+        raise ValueError(f"obstacle_scenarios: expected an integer >= 0, got {obstacle_scenarios!r}")
+    rows: list[tuple] = []
+    runs = []
+    remarks = []
+    for size, paper_improved, paper_fusion in paper:
+        grid, start, goal = paper_2d(size, kind)
+        improved: MethodResult = improved_2d(grid, start, goal)
+        fusion = run_fusion(grid, start, goal, config=config)
+        label = f"{size}×{size}"
+        runs.append((f"{label} {kind}", grid, improved.trajectory, fusion))
+        ours_i = (improved.final.length, improved.final.expanded)
+        ours_f = (fusion.path_length, fusion.iterations)
+        rows.append(_row(label, "Improved A* (method 1)", ours_i, paper_improved, improved.final.expanded))
+        rows.append(_row(label, "Fusion", ours_f, paper_fusion, fusion.plan.expanded))
+        rows.append(
+            (
+                label,
+                "Fusion vs improved A* %",
+                _percent(ours_f[0], ours_i[0]),
+                _percent(paper_fusion[0], paper_improved[0]),
+                None,
+                _percent(ours_f[1], ours_i[1]),
+                _percent(paper_fusion[1], paper_improved[1]),
+                None,
+                _percent(fusion.plan.expanded, improved.final.expanded),
+            )
+        )
+        if obstacle_scenarios:
+            scen, seeds = random_scenarios(grid, start, goal, obstacle_scenarios, max(2, size // 10), 0, config=config)
+            moving = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
+            reached = [r for r in moving if r.reached]
+            rows.append(
+                (
+                    label,
+                    f"Fusion, moving obstacles (mean of {len(reached)}/{len(moving)} reached)",
+                    _mean_finite([r.path_length for r in reached]),
+                    None,
+                    None,
+                    _mean_finite([r.iterations for r in reached]),
+                    None,
+                    None,
+                    fusion.plan.expanded,
+                )
+            )
+            collided = sum(r.collisions for r in moving)
+            if collided:
+                remarks.append(f"{label}: {collided} collision(s) among the moving-obstacle scenarios")
+        if fusion.status != "reached":
+            remarks.append(f"{label}: the static fusion flight ended with status {fusion.status}")
+        if improved.fallback_used:
+            remarks.append(f"{label}: method 1's five-direction search failed; its full neighbourhood was searched too")
+    columns = (
+        "Map size",
+        "Algorithm",
+        "Length (ours)",
+        "Length (paper)",
+        "Length Δ vs paper %",
+        "Iterations (ours)",
+        "Iterations (paper)",
+        "Iterations Δ vs paper %",
+        "A* expansions (ours)",
+    )
+    notes = (
+        f"Maps: uavplan.paper_maps.paper_2d(size, {kind!r}), start (0, 0), goal (size-1, size-1); our own maps (the paper's are "
+        "not published), so ours and the paper's columns compare different maps.",
+        "Improved A*: method 1 (uavplan.methods.improved_2d): length of its B-spline trajectory; iterations = its A* expansions.",
+        "Fusion: this method on the same static map (no moving obstacle): length of the flown trajectory; iterations = simulation "
+        "steps of at most l = 0.2 (about length / 0.2, as the paper's fusion iterations are). A* expansions: of the fusion's own "
+        "search f = g + w(n)(1 + r/R) h (like for like with method 1's expansions).",
+        f"'Fusion, moving obstacles': {obstacle_scenarios} seeded scenarios of max(2, size // 10) obstacles (seed 0); "
+        "means over the flights that reached the goal; beyond the paper.",
+        "Δ vs paper: (ours - paper) / paper. 'Fusion vs improved A* %': (fusion - improved) / improved, ours in the '(ours)' columns, "
+        "the paper's in the '(paper)' columns; the A* expansions column compares the two searches.",
+        *remarks,
+    )
+    title = f"Table {number}: improved A* vs fusion on the {kind} maps"
+    return Table(title=title, columns=columns, rows=tuple(rows), notes=notes), runs
+
+
+def _row(label: str, algorithm: str, ours: tuple, paper: tuple, expansions: int) -> tuple:
+    return (
+        label,
+        algorithm,
+        float(ours[0]),
+        paper[0],
+        _percent(ours[0], paper[0]),
+        int(ours[1]),
+        paper[1],
+        _percent(ours[1], paper[1]),
+        int(expansions),
+    )
+
+
+def _percent(value: float, reference: float) -> float:
+    return 100.0 * (value - reference) / reference if reference else math.nan
+
+
+# --- Moving-obstacle studies ----------------------------------------------------------------
+
+_SUMMARY = (
+    "Success rate",
+    "Collisions",
+    "Mean min clearance to obstacles",
+    "Min clearance to obstacles",
+    "Min clearance to cells",
+    "Mean time to goal / s",
+    "Std time to goal / s",
+    "Mean extra length %",
+    "APF activations / run",
+    "Escapes / run",
+)
+
+
+def _scenario_runs(
+    scenarios: int,
+    seed: int,
+    sizes: Sequence[int],
+    kinds: Sequence[str],
+    variants: dict[str, FusionConfig],
+    progress: bool,
+) -> dict[tuple[int, str], dict[str, list[tuple[FusionResult, float]]]]:
+    """Every paper map's seeded scenarios flown with every config of ``variants``; each result
+    comes with the length of that map's flight without obstacles (same config)."""
+    if isinstance(scenarios, bool) or not isinstance(scenarios, numbers.Integral) or scenarios < 1:
+        raise ValueError(f"scenarios: expected a positive integer, got {scenarios!r}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+    out: dict[tuple[int, str], dict[str, list[tuple[FusionResult, float]]]] = {}
+    clock = time.perf_counter()
+    for kind in kinds:
+        for size in sizes:
+            grid, start, goal = paper_2d(size, kind)
+            base = next(iter(variants.values()))
+            scen, seeds = random_scenarios(grid, start, goal, scenarios, max(2, size // 10), seed, config=base)
+            per = {}
+            for label, config in variants.items():
+                static = run_fusion(grid, start, goal, config=config).path_length
+                results = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
+                per[label] = [(r, static) for r in results]
+            out[size, kind] = per
+            _note(progress, f"  {size}×{size} {kind}: {len(scen)} scenarios × {len(variants)} field(s), {time.perf_counter() - clock:.1f} s")
+    return out
+
+
+def _extra(run: tuple[FusionResult, float]) -> float:
+    """Extra length (%) of a reached flight over the same map's flight without obstacles."""
+    r, static = run
+    return 100.0 * (r.path_length - static) / static if r.reached and static > 0 else math.nan
+
+
+def _mean_finite(values: Sequence[float]) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.mean(finite)) if finite else math.nan
+
+
+def _summary(runs: Sequence[tuple[FusionResult, float]]) -> tuple:
+    results = [r for r, _ in runs]
+    n = len(results)
+    times = [r.time_to_goal for r in results if r.reached]
+    return (
+        n,
+        int(np.mean([len(r.obstacles) for r in results])) if n else 0,
+        sum(r.reached for r in results) / n if n else math.nan,
+        sum(r.collisions for r in results),
+        _mean_finite([r.min_clearance for r in results]),
+        float(min((r.min_clearance for r in results), default=math.nan)),
+        float(min((r.min_clearance_cells for r in results), default=math.nan)),
+        _mean_finite(times),
+        float(np.std(times, ddof=1)) if len(times) > 1 else math.nan,
+        _mean_finite([_extra(run) for run in runs]),
+        float(np.mean([r.apf_activations for r in results])) if n else math.nan,
+        float(np.mean([r.escapes for r in results])) if n else math.nan,
+    )
+
+
+def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[str, ...]:
+    return (
+        f"Maps: the eight paper maps (uavplan.paper_maps.paper_2d); {scenarios} scenarios per map of max(2, size // 10) moving "
+        f"obstacles from uavplan.fusion.random_scenarios (seed {seed}): discs of radius 0.4-0.8 at 0.2-0.6 cells/s crossing the "
+        "optimised path, alternately bouncing (constant velocity, reflected at the map border, flying over blocks) and looping "
+        "(3-4 waypoints around a path point, in free space).",
+        f"UAV: {config.speed:g} cells/s, step {config.step:g}, at most {config.max_iterations} iterations; time to goal in seconds "
+        "(an iteration lasts step / speed).",
+        "Collisions: (iteration, obstacle) pairs closer than the radius, plus iterations touching a blocked cell. Clearance: "
+        "distance from the UAV to a moving disc's surface (min over the flight), to blocked squares for cells. Extra length: "
+        "flown length against the same map's flight without obstacles, reached flights only.",
+    )
+
+
+def _report_names(tables: Iterable[Union[str, int]]) -> list[str]:
+    if isinstance(tables, (str, int)):
+        tables = [tables]
+    names: list[str] = []
+    for item in tables:
+        name = str(item).strip().lower()
+        if name not in REPORTS:
+            raise ValueError(f"tables: unknown method-2 report {item!r}; accepted: {', '.join(REPORTS)}")
+        if name not in names:
+            names.append(name)
+    if not names:
+        raise ValueError(f"tables: no report requested; accepted: {', '.join(REPORTS)}")
+    return names
+
+
+def _note(enabled: bool, message: str) -> None:
+    if enabled:
+        sys.stderr.write(message + "\n")
+        sys.stderr.flush()
