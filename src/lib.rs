@@ -5,8 +5,10 @@ pub mod error;
 pub mod field;
 pub mod grid;
 pub mod path;
+pub mod sampling;
 pub mod search;
 pub mod smooth;
+pub mod swarm;
 
 #[cfg(feature = "python")]
 mod py;

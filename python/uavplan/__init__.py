@@ -3,7 +3,7 @@
 Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
 cell units. Plotting lives in :mod:`uavplan.plot` and is imported only when asked for.
 """
-from . import experiments, fusion, maps, methods, metrics, postprocess
+from . import experiments, fusion, maps, methods, metrics, planners3d, postprocess, terrain
 from ._core import OccupancyGrid
 from .planning import HEURISTICS, astar, astar_many, line_of_sight
 from .result import PlanResult
@@ -20,6 +20,8 @@ __all__ = [
     "maps",
     "methods",
     "metrics",
+    "planners3d",
     "postprocess",
+    "terrain",
 ]
 __version__ = "0.1.0"

@@ -100,3 +100,50 @@ def apf_field(
 def fusion_run(
     grid: ArrayLike, start: Sequence[int], goal: Sequence[int], scenarios: Sequence[Sequence[Any]], config: Any
 ) -> tuple[tuple[Any, ...], list[tuple[Any, ...]]]: ...
+
+# Method 3 (uavplan.terrain and uavplan.planners3d wrap these).
+def paper_terrain(k: int, size: int = 500, no_fly: bool = True) -> OccupancyGrid: ...
+def paper_terrain_surface(
+    k: int, size: int = 500
+) -> tuple[npt.NDArray[np.float64], list[tuple[float, float, float, float]]]: ...
+def paper_terrain_points(size: int = 500) -> tuple[list[list[int]], list[list[int]]]: ...
+def rrt(
+    grid: ArrayLike,
+    start: Sequence[float],
+    goal: Sequence[float],
+    *,
+    variant: str = "rrt",
+    step: float = 20.0,
+    goal_bias: float = 0.05,
+    max_samples: int = 200000,
+    time_limit_s: float = 60.0,
+    seed: int = 0,
+    corner_cutting: bool = False,
+    rewire_factor: float = 1.1,
+) -> tuple[str, npt.NDArray[np.float64], float, int, int, int, int, float, int, int]: ...
+def aco(
+    grid: ArrayLike,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    ants: int = 20,
+    iterations: int = 50,
+    alpha: float = 1.0,
+    beta: float = 2.0,
+    rho: float = 0.1,
+    q: float = 1.0,
+    visibility: str = "detour",
+    max_steps: Optional[int] = None,
+    time_limit_s: float = 60.0,
+    seed: int = 0,
+    corner_cutting: bool = False,
+) -> tuple[str, npt.NDArray[np.int64], float, tuple[int, int, int, int, int], tuple[int, int, int], float, int, int]: ...
+def bezier(
+    grid: ArrayLike,
+    waypoints: npt.NDArray[np.float64],
+    *,
+    degree: int = 3,
+    spacing: float = 0.5,
+    corner_cutting: bool = False,
+    max_rounds: int = 30,
+) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float]: ...

@@ -314,9 +314,13 @@ def reproduce(tables: Iterable[Union[str, int]] = ("all",), out: Optional[Union[
 
 def _report_hooks() -> list[tuple[tuple[str, ...], Callable[..., str]]]:
     """(report names, hook) of each method; methods 2 and 3 are imported only when asked for."""
-    from . import fusion_experiments
+    from . import fusion_experiments, terrain_experiments
 
-    return [(REPORTS, reproduce_tables), (fusion_experiments.REPORTS, fusion_experiments.reproduce_tables)]
+    return [
+        (REPORTS, reproduce_tables),
+        (fusion_experiments.REPORTS, fusion_experiments.reproduce_tables),
+        (terrain_experiments.REPORTS, terrain_experiments.reproduce_tables),
+    ]
 
 
 def reproduce_tables(tables: Iterable[Union[str, int]], out: Optional[Union[str, os.PathLike]] = None, progress: bool = True) -> str:

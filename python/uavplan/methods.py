@@ -21,6 +21,7 @@ from . import _core
 from ._core import OccupancyGrid
 from .metrics import path_length, turning_angle
 from .planning import astar
+from .planners3d import mission_3d
 from .postprocess import SmoothResult, bspline, prune_floyd
 from .result import PlanResult
 
@@ -32,6 +33,7 @@ __all__ = [
     "goal_angle",
     "improved_2d",
     "kept_directions",
+    "mission_3d",
     "traditional_2d",
 ]
 

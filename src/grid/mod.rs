@@ -4,6 +4,7 @@ pub mod distance;
 pub mod line_of_sight;
 pub mod obstacle_count;
 mod occupancy;
+pub mod terrain;
 
 pub use line_of_sight::line_of_sight;
 pub use occupancy::OccupancyGrid;

@@ -6,6 +6,7 @@ mod geometry;
 mod grid;
 mod path;
 mod search;
+mod terrain3d;
 
 use crate::error::CoreError;
 use pyo3::exceptions::{PyIndexError, PyValueError};
@@ -34,6 +35,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?)?;
     m.add_function(wrap_pyfunction!(path::prune_floyd, m)?)?;
     m.add_function(wrap_pyfunction!(path::bspline, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::paper_terrain, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::paper_terrain_surface, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::paper_terrain_points, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::rrt, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::aco, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain3d::bezier, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::polyline_optimise, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::apf_field, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::fusion_run, m)?)?;

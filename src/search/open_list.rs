@@ -1,29 +1,63 @@
-//! The open list: a bucket queue over f whose current bucket is kept as levels of equal f.
+//! The open list: a bucket queue over f whose current bucket is kept as levels of equal f, with
+//! a heap for what falls below it.
 //!
-//! Entries whose f lies below the current bucket's upper edge go to the current bucket; later
-//! ones are appended to their bucket, which is sorted into levels only when the search reaches it.
-//! Pops come in exact f order; among equal f the most recently pushed entry comes first
+//! Entries whose f lies in the current bucket go to its levels; later ones are appended to
+//! their bucket, which is sorted into levels only when the search reaches it; earlier ones
+//! (weighted or adaptive f is not monotone) and the overflow of a bucket with too many distinct
+//! f go to a binary heap. A pop takes the smaller f of the heap and the levels, so pops come in
+//! exact f order; among equal f the most recently pushed entry of the levels comes first
 //! (depth-first among ties, which on grids favours the deeper node just as "larger g first" does,
 //! and never changes the cost found). A grid A* frontier holds huge plateaus of equal f: as
 //! levels, pushing onto and popping from a plateau are O(1), where a heap pays O(log n) each.
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
 
 /// Width of a bucket in f (cell units).
 const WIDTH: f64 = 1.0 / 32.0;
 /// Buckets above the base; entries beyond wait in `overflow` until the buckets are spent.
 const SPAN: usize = 1 << 17;
+/// Distinct f values kept as levels in the current bucket; further ones go to the heap.
+const MAX_LEVELS: usize = 64;
 
 /// The f value an entry is ordered by, as bits (f >= 0, so bits order like values).
 pub(crate) trait Keyed {
     fn key_bits(&self) -> u64;
 }
 
+/// A heap entry: lowest f first, then the latest pushed.
+#[derive(Debug, Clone, Copy)]
+struct Low<E> {
+    key: u64,
+    seq: u64,
+    entry: E,
+}
+
+impl<E> PartialEq for Low<E> {
+    fn eq(&self, other: &Self) -> bool {
+        (self.key, self.seq) == (other.key, other.seq)
+    }
+}
+impl<E> Eq for Low<E> {}
+impl<E> PartialOrd for Low<E> {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl<E> Ord for Low<E> {
+    fn cmp(&self, other: &Self) -> Ordering {
+        (Reverse(self.key), self.seq).cmp(&(Reverse(other.key), other.seq))
+    }
+}
+
 #[derive(Debug)]
 pub(crate) struct OpenList<E: Copy + Keyed> {
     base: f64,
     current: usize,
-    /// The current bucket: (f bits, entries) by descending f; the last level is the minimum.
+    /// The current bucket: (f bits, entries) by descending f, none empty; the last is the minimum.
     levels: Vec<(u64, Vec<E>)>,
     spare: Vec<Vec<E>>,
+    low: BinaryHeap<Low<E>>,
+    seq: u64,
     buckets: Vec<Vec<E>>,
     overflow: Vec<E>,
     pending: usize,
@@ -36,6 +70,8 @@ impl<E: Copy + Keyed> Default for OpenList<E> {
             current: 0,
             levels: Vec::new(),
             spare: Vec::new(),
+            low: BinaryHeap::new(),
+            seq: 0,
             buckets: Vec::new(),
             overflow: Vec::new(),
             pending: 0,
@@ -53,6 +89,7 @@ impl<E: Copy + Keyed> OpenList<E> {
         for b in &mut self.buckets {
             b.clear();
         }
+        self.low.clear();
         self.overflow.clear();
         self.base = base;
         self.current = 0;
@@ -62,21 +99,33 @@ impl<E: Copy + Keyed> OpenList<E> {
     #[inline]
     pub fn push(&mut self, e: E) {
         let offset = (f64::from_bits(e.key_bits()) - self.base) * (1.0 / WIDTH);
-        // NaN and anything at or below the current bucket go straight to the current levels.
-        if !(offset >= (self.current + 1) as f64) {
-            self.push_current(e);
-            return;
-        }
-        let b = offset as usize;
-        if b >= SPAN {
-            self.overflow.push(e);
-        } else {
-            if b >= self.buckets.len() {
-                self.buckets.resize_with(b + 1, Vec::new);
+        if offset >= (self.current + 1) as f64 {
+            let b = offset as usize;
+            if b >= SPAN {
+                self.overflow.push(e);
+            } else {
+                if b >= self.buckets.len() {
+                    self.buckets.resize_with(b + 1, Vec::new);
+                }
+                self.buckets[b].push(e);
+                self.pending += 1;
             }
-            self.buckets[b].push(e);
-            self.pending += 1;
+        } else if offset >= self.current as f64 {
+            self.push_current(e);
+        } else {
+            // Below the current bucket (or NaN).
+            self.push_low(e);
         }
+    }
+
+    #[inline]
+    fn push_low(&mut self, entry: E) {
+        self.seq += 1;
+        self.low.push(Low {
+            key: entry.key_bits(),
+            seq: self.seq,
+            entry,
+        });
     }
 
     #[inline]
@@ -89,8 +138,10 @@ impl<E: Copy + Keyed> OpenList<E> {
             }
         }
         let i = self.levels.partition_point(|(lk, _)| *lk > k);
+        let full = self.levels.len() >= MAX_LEVELS;
         match self.levels.get_mut(i) {
             Some((lk, v)) if *lk == k => v.push(e),
+            _ if full => self.push_low(e),
             _ => {
                 let mut v = self.spare.pop().unwrap_or_default();
                 v.push(e);
@@ -102,20 +153,33 @@ impl<E: Copy + Keyed> OpenList<E> {
     #[inline]
     pub fn pop(&mut self) -> Option<E> {
         loop {
-            if let Some((_, v)) = self.levels.last_mut() {
-                if let Some(e) = v.pop() {
-                    return Some(e);
+            let level = self.levels.last().map(|(k, _)| *k);
+            let low = self.low.peek().map(|l| l.key);
+            match (level, low) {
+                (Some(k), Some(l)) if l < k => return self.low.pop().map(|l| l.entry),
+                (Some(_), _) => return self.pop_level(),
+                (None, Some(_)) => return self.low.pop().map(|l| l.entry),
+                (None, None) => {
+                    if self.pending == 0 && self.overflow.is_empty() {
+                        return None;
+                    }
+                    self.advance();
                 }
-                if let Some((_, v)) = self.levels.pop() {
-                    self.spare.push(v);
-                }
-                continue;
             }
-            if self.pending == 0 && self.overflow.is_empty() {
-                return None;
-            }
-            self.advance();
         }
+    }
+
+    /// Pops the latest entry of the lowest level, dropping the level when it empties.
+    #[inline]
+    fn pop_level(&mut self) -> Option<E> {
+        let (_, v) = self.levels.last_mut()?;
+        let e = v.pop();
+        if v.is_empty() {
+            if let Some((_, v)) = self.levels.pop() {
+                self.spare.push(v);
+            }
+        }
+        e
     }
 
     /// Sorts the next non-empty bucket into levels (rebasing on the overflow when none is left).
@@ -132,6 +196,7 @@ impl<E: Copy + Keyed> OpenList<E> {
             }
             return;
         }
+        self.current += 1;
         while self.buckets[self.current].is_empty() {
             self.current += 1;
         }
@@ -139,13 +204,16 @@ impl<E: Copy + Keyed> OpenList<E> {
         self.pending -= next.len();
         // Stable: equal f keep their push order, so the latest pushed pops first.
         next.sort_by(|a, b| b.key_bits().cmp(&a.key_bits()));
+        let mut distinct = 0usize;
         for e in next.iter().copied() {
             match self.levels.last_mut() {
                 Some((k, v)) if *k == e.key_bits() => v.push(e),
+                _ if distinct >= MAX_LEVELS => self.push_low(e),
                 _ => {
                     let mut v = self.spare.pop().unwrap_or_default();
                     v.push(e);
                     self.levels.push((e.key_bits(), v));
+                    distinct += 1;
                 }
             }
         }
@@ -162,7 +230,7 @@ impl<E: Copy + Keyed> OpenList<E> {
             .sum::<usize>()
             + self.levels.iter().map(|(_, v)| v.capacity()).sum::<usize>()
             + self.overflow.capacity();
-        cap * std::mem::size_of::<E>()
+        cap * std::mem::size_of::<E>() + self.low.capacity() * std::mem::size_of::<Low<E>>()
     }
 }
 
@@ -177,6 +245,49 @@ mod tests {
         fn key_bits(&self) -> u64 {
             (self.0 .0 as f64 / 16.0).to_bits()
         }
+    }
+
+    /// Keys 1/4096 apart: far more distinct f per bucket than MAX_LEVELS, and decreasing runs
+    /// (as weighted and adaptive f produce).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+    struct Fine(std::cmp::Reverse<u64>);
+    impl Keyed for Fine {
+        fn key_bits(&self) -> u64 {
+            (self.0 .0 as f64 / 4096.0).to_bits()
+        }
+    }
+
+    #[test]
+    fn many_distinct_and_falling_keys_pop_in_order() {
+        let mut x = 11u64;
+        let mut list: OpenList<Fine> = OpenList::default();
+        let mut reference = BinaryHeap::new();
+        list.reset(0.0);
+        let mut floor = 100_000u64;
+        for round in 0..50_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            if round % 4 != 3 {
+                let k = if x % 3 == 0 {
+                    floor.saturating_sub(x % 5000)
+                } else {
+                    floor + x % 3000
+                };
+                list.push(Fine(std::cmp::Reverse(k)));
+                reference.push(Fine(std::cmp::Reverse(k)));
+            } else {
+                let (a, b) = (list.pop(), reference.pop());
+                assert_eq!(a, b);
+                if let Some(Fine(std::cmp::Reverse(k))) = a {
+                    floor = k;
+                }
+            }
+        }
+        while let Some(b) = reference.pop() {
+            assert_eq!(list.pop(), Some(b));
+        }
+        assert_eq!(list.pop(), None);
     }
 
     #[test]

@@ -1,4 +1,5 @@
 //! Smoothing: waypoint polyline to flyable curve, collision-checked and repaired.
+pub mod bezier;
 pub mod bspline;
 mod repair;
 

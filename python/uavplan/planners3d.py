@@ -1,0 +1,575 @@
+"""Method 3 of the paper: adaptive-weight A* in 3D, its RRT and ACO baselines, piecewise
+Bezier smoothing, and multi-waypoint missions (Tables 8-11).
+
+Every planner runs in Rust with the interpreter released and returns a frozen result. The
+pipeline of :func:`plan_3d` and :func:`mission_3d` is the same for all three planners: plan,
+prune with the improved Floyd algorithm (:func:`uavplan.postprocess.prune_floyd`), smooth with
+:func:`bezier`, so that their path lengths compare like with like.
+
+Search return rate (paper: "the ratio of feasible grid points to total searched grid points"),
+defined identically for the three planners: a planner *examines* a candidate point each time it
+considers moving to it, and *accepts* it when the move is collision-free and the point is new to
+the search; the rate is accepted / examined.
+
+- A*: every expansion examines the 26 (2D: 8) neighbours of the expanded node; a neighbour is
+  accepted when it is pushed onto the open list (legal move, not closed, shorter g). From the
+  search's counters: accepted = generated - 1 (the start's push), examined = 26 x (expanded - 1)
+  when the search stopped at the goal or the budget (that last expansion examines nothing), else
+  26 x expanded.
+- ACO: at every step an ant examines its cell's 26 neighbours; the legal ones it has not visited
+  are accepted (its candidates).
+- RRT: every extension examines its new point (and each goal connection the goal); it is
+  accepted when the segment from the tree passes ``line_of_sight`` and the point joins the tree.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+import operator
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal, Union
+
+import numpy as np
+
+from . import _core
+from ._core import OccupancyGrid
+from .metrics import path_length, turning_angle
+from .postprocess import prune_floyd
+from .result import PlanResult
+
+__all__ = [
+    "DEFAULT_BETA",
+    "METHODS",
+    "BezierResult",
+    "ColonyResult",
+    "MissionResult",
+    "Plan3D",
+    "TreeResult",
+    "aco",
+    "astar_adaptive",
+    "astar_return_counts",
+    "bezier",
+    "mission_3d",
+    "plan_3d",
+    "rrt",
+]
+
+Method = Literal["astar", "rrt", "aco"]
+METHODS = ("astar", "rrt", "aco")
+# The paper's beta ("maximum iteration count") is not given; 10^6 expansions exceeds what any
+# adaptive query of Tables 8-11 needs (at most a few 10^4), so the budget never cuts them short.
+DEFAULT_BETA = 1_000_000
+_SEED_LIMIT = 2**64
+
+
+def _grid(grid: Any) -> OccupancyGrid:
+    return grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
+
+
+def _int(what: str, value: Any, low: int, high: int | None = None) -> int:
+    if isinstance(value, bool):
+        raise TypeError(f"{what}: expected an integer, got bool")
+    try:
+        value = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{what}: expected an integer, got {type(value).__name__}") from None
+    if value < low or (high is not None and value >= high):
+        bound = f"from {low}" + (f" to {high - 1}" if high is not None else " up")
+        raise ValueError(f"{what}: must be an integer {bound}, got {value}")
+    return value
+
+
+def _float(what: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{what}: expected a real number, got {type(value).__name__}")
+    return float(value)
+
+
+def _bool(what: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{what}: expected True or False, got {type(value).__name__}")
+    return bool(value)
+
+
+def _rate(accepted: int, examined: int) -> float:
+    return accepted / examined if examined else math.nan
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
+
+
+# --- A* -------------------------------------------------------------------------------------
+
+
+def astar_adaptive(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    w_max: float = 2.0,
+    w_min: float = 1.0,
+    beta: int = DEFAULT_BETA,
+    heuristic: str = "euclidean",
+    corner_cutting: bool = False,
+) -> PlanResult:
+    """The paper's improved 3D A*: f = g + w h with w = w_max - (w_max - w_min) alpha / beta,
+    alpha the expansions so far; ``beta`` is also the search budget (status
+    ``"budget_exhausted"`` when reached). Euclidean h and 26-connectivity as in the paper."""
+    raw = _core.search(
+        grid,
+        start,
+        goal,
+        heuristic=heuristic,
+        weighting="adaptive",
+        w_max=_float("w_max", w_max),
+        w_min=_float("w_min", w_min),
+        max_iterations=_int("beta", beta, 1),
+        corner_cutting=_bool("corner_cutting", corner_cutting),
+    )
+    return PlanResult._from_core(raw)
+
+
+def astar_return_counts(result: PlanResult, ndim: int) -> tuple[int, int]:
+    """(accepted, examined) of an A* result on an ``ndim``-D grid (see the module docstring)."""
+    neighbours = 26 if ndim == 3 else 8
+    last_examined = result.status in ("found", "budget_exhausted")
+    examined = neighbours * max(result.expanded - (1 if last_examined else 0), 0)
+    return max(result.generated - 1, 0), examined
+
+
+# --- RRT ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TreeResult:
+    """Outcome of :func:`rrt`: ``path`` (N, d) float64 from start to goal (empty unless found),
+    ``cost`` its length, the samples drawn, the tree's size, the return-rate counters (every
+    collision-free candidate joins the tree, so the collision-only reading of the rate is the
+    same), the time measured in Rust, the ``seed`` and the tree's memory."""
+
+    variant: str
+    status: str
+    path: np.ndarray = field(repr=False)
+    cost: float
+    samples: int
+    tree_size: int
+    examined: int
+    accepted: int
+    elapsed_s: float
+    seed: int
+    memory_bytes: int = field(repr=False)
+
+    @property
+    def found(self) -> bool:
+        return self.status == "found"
+
+    @property
+    def search_return_rate(self) -> float:
+        return _rate(self.accepted, self.examined)
+
+
+def rrt(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    variant: str = "rrt",
+    step: float | None = None,
+    goal_bias: float = 0.05,
+    max_samples: int = 200_000,
+    time_limit_s: float = 60.0,
+    seed: int = 0,
+    corner_cutting: bool = False,
+    rewire_factor: float = 1.1,
+) -> TreeResult:
+    """RRT (``variant="rrt"``, LaValle 1998: stops at the first connection) or RRT*
+    (``"rrt_star"``, Karaman & Frazzoli 2011: choose-parent and rewiring within
+    ``min(step, gamma (ln n / n)^(1/d))``, OMPL's gamma with ``rewire_factor``, runs the whole
+    budget) in the grid's continuous box. Every segment is checked with ``line_of_sight``.
+
+    Defaults: goal bias 0.05 (OMPL's), ``step`` 4% of the longest side (20 cells on the paper's
+    500^3 maps). ``seed`` (0 to 2^64 - 1) fixes the run; it is recorded in the result.
+    """
+    g = _grid(grid)
+    if step is None:
+        step = 0.04 * max(g.shape)
+    raw = _core.rrt(
+        g,
+        start,
+        goal,
+        variant=variant,
+        step=_float("step", step),
+        goal_bias=_float("goal_bias", goal_bias),
+        max_samples=_int("max_samples", max_samples, 1, _SEED_LIMIT),
+        time_limit_s=_float("time_limit_s", time_limit_s),
+        seed=_int("seed", seed, 0, _SEED_LIMIT),
+        corner_cutting=_bool("corner_cutting", corner_cutting),
+        rewire_factor=_float("rewire_factor", rewire_factor),
+    )
+    status, path, cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory = raw
+    return TreeResult(
+        variant, status, _frozen(path), cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory
+    )
+
+
+# --- ACO ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ColonyResult:
+    """Outcome of :func:`aco`: the best ant's ``path`` (N, d) int64 cells (empty unless an ant
+    arrived), its ``cost`` (sum of step costs), iterations run and the one that found the path,
+    ant walks started and arrived, ant steps, the return-rate counters, time measured in Rust,
+    the ``seed`` and the pheromone map's memory."""
+
+    status: str
+    path: np.ndarray = field(repr=False)
+    cost: float
+    iterations: int
+    best_iteration: int
+    walks: int
+    arrivals: int
+    steps: int
+    examined: int
+    feasible: int
+    accepted: int
+    elapsed_s: float
+    seed: int
+    memory_bytes: int = field(repr=False)
+
+    @property
+    def found(self) -> bool:
+        return self.status == "found"
+
+    @property
+    def search_return_rate(self) -> float:
+        return _rate(self.accepted, self.examined)
+
+    @property
+    def collision_free_rate(self) -> float:
+        """feasible / examined: the share of examined neighbours that were legal moves, whether
+        or not the ant had visited them (the collision-only reading of the paper's rate)."""
+        return _rate(self.feasible, self.examined)
+
+
+def aco(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    ants: int = 20,
+    iterations: int = 50,
+    alpha: float = 1.0,
+    beta: float = 2.0,
+    rho: float = 0.1,
+    q: float = 1.0,
+    visibility: str = "detour",
+    max_steps: int | None = None,
+    time_limit_s: float = 60.0,
+    seed: int = 0,
+    corner_cutting: bool = False,
+) -> ColonyResult:
+    """Ant System (Dorigo et al. 1996) on the 8/26-connected grid graph: move probability
+    proportional to tau^alpha eta^beta over the legal, unvisited neighbours; evaporation ``rho``;
+    each arriving ant deposits ``q / L``; tau starts at ``ants / d(start, goal)``. Pheromone is
+    stored sparsely per directed edge. ``visibility="detour"`` (default) is
+    eta = 1 / (0.1 + c_ij + d(j, goal) - d(i, goal)); ``"goal_distance"`` is the textbook
+    1 / (1 + d(j, goal)). Walks end in dead ends or after ``max_steps`` (default 4 x the
+    Chebyshev distance + 100). Ants of one iteration walk in parallel, each with its own stream
+    of ``seed``, so results do not depend on the thread count."""
+    raw = _core.aco(
+        grid,
+        start,
+        goal,
+        ants=_int("ants", ants, 1, 2**32),
+        iterations=_int("iterations", iterations, 1, 2**32),
+        alpha=_float("alpha", alpha),
+        beta=_float("beta", beta),
+        rho=_float("rho", rho),
+        q=_float("q", q),
+        visibility=visibility,
+        max_steps=None if max_steps is None else _int("max_steps", max_steps, 1, 2**63),
+        time_limit_s=_float("time_limit_s", time_limit_s),
+        seed=_int("seed", seed, 0, _SEED_LIMIT),
+        corner_cutting=_bool("corner_cutting", corner_cutting),
+    )
+    status, path, cost, (its, best_it, walks, arrivals, steps), (examined, feasible, accepted), elapsed, seed_used, memory = raw
+    return ColonyResult(
+        status, _frozen(path), cost, its, best_it, walks, arrivals, steps, examined, feasible, accepted, elapsed, seed_used, memory
+    )
+
+
+# --- Bezier ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BezierResult:
+    """Outcome of :func:`bezier`.
+
+    ``points`` (K, d) is the sampled curve from the first waypoint to the last (the waypoint
+    polyline itself when ``status == "polyline"``); ``joints`` (J, d) the points it passes
+    through (the waypoints, repeated ones merged, plus midpoints the repair inserted);
+    ``controls`` (P, degree + 1, d) the control points of each piece and ``durations`` (P,) each
+    piece's chord length, its parameter span (dp/dt = degree (P_1 - P_0) / duration at a piece's
+    start). ``status``: ``"smooth"`` (first fit clear), ``"repaired"``, or ``"polyline"``
+    (fallback). ``collision_free`` tells whether consecutive ``points`` pass ``line_of_sight``."""
+
+    status: str
+    points: np.ndarray = field(repr=False)
+    joints: np.ndarray = field(repr=False)
+    controls: np.ndarray = field(repr=False)
+    durations: np.ndarray = field(repr=False)
+    rounds: int
+    inserted: int
+    collision_free: bool
+    length: float
+
+    @property
+    def turning_angle_deg(self) -> float:
+        return turning_angle(self.points)
+
+
+def bezier(
+    grid: Any,
+    waypoints: Any,
+    *,
+    degree: int = 3,
+    spacing: float = 0.5,
+    corner_cutting: bool = False,
+    max_rounds: int = 30,
+) -> BezierResult:
+    """Piecewise Bezier curve (paper: p(u) = sum_i p_i B_{i,n}(u), Bernstein polynomials) through
+    every waypoint, C1 at every joint, collision-checked on ``grid``.
+
+    Piece i joins waypoint i to i + 1; its inner control points sit on the joints' tangents
+    (bisectors of the adjacent legs) at tension x chord / degree, which makes the first
+    derivative continuous across joints. The curve is sampled every ``spacing`` cells of control
+    polygon; consecutive samples are checked with :func:`uavplan.line_of_sight`. A colliding
+    piece has its joints' tensions halved twice, then its chord's midpoint inserted as a joint,
+    and the curve is refitted, up to ``max_rounds`` (at most 1000) times; after that the waypoint polyline is
+    returned with ``status="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12)."""
+    arr = np.asarray(waypoints, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+        raise ValueError(f"waypoints: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
+    raw = _core.bezier(
+        grid,
+        np.ascontiguousarray(arr),
+        degree=_int("degree", degree, 0),
+        spacing=_float("spacing", spacing),
+        corner_cutting=_bool("corner_cutting", corner_cutting),
+        max_rounds=_int("max_rounds", max_rounds, 0),
+    )
+    status, points, joints, controls, durations, rounds, inserted, clear, length = raw
+    return BezierResult(
+        status, _frozen(points), _frozen(joints), _frozen(controls), _frozen(durations), rounds, inserted, clear, length
+    )
+
+
+# --- Pipeline -------------------------------------------------------------------------------
+
+PlannerResult = Union[PlanResult, TreeResult, ColonyResult]
+
+
+@dataclass(frozen=True)
+class Plan3D:
+    """One planner run through the shared pipeline: plan, prune, smooth.
+
+    ``raw_path`` is the planner's path as float64 (N, d); ``waypoints`` its Floyd-pruned form;
+    ``path`` the final path (the Bezier samples when smoothed, else the waypoints); ``length``
+    and ``turning_angle_deg`` are of ``path``, NaN when nothing was found. ``smoothing`` is the
+    Bezier status, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
+    pruning and smoothing wall time. ``seed`` is None for A*. ``work`` counts expansions (A*),
+    samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result."""
+
+    method: str
+    status: str
+    raw_path: np.ndarray = field(repr=False)
+    raw_length: float
+    waypoints: np.ndarray = field(repr=False)
+    path: np.ndarray = field(repr=False)
+    length: float
+    turning_angle_deg: float
+    smoothing: str
+    examined: int
+    accepted: int
+    elapsed_s: float
+    post_s: float
+    seed: int | None
+    work: int
+    memory_bytes: int = field(repr=False)
+    planner: PlannerResult = field(repr=False)
+
+    @property
+    def found(self) -> bool:
+        return self.status == "found"
+
+    @property
+    def search_return_rate(self) -> float:
+        return _rate(self.accepted, self.examined)
+
+
+def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options: dict) -> tuple:
+    """(planner result, raw path as float64, accepted, examined, work, memory, seed or None)."""
+    if method == "astar":
+        r = astar_adaptive(g, start, goal, **options)
+        accepted, examined = astar_return_counts(r, g.ndim)
+        return r, r.path.astype(np.float64), accepted, examined, r.expanded, r.memory_bytes, None
+    if method == "rrt":
+        r = rrt(g, start, goal, seed=seed, **options)
+        return r, np.asarray(r.path, dtype=np.float64), r.accepted, r.examined, r.samples, r.memory_bytes, r.seed
+    if method == "aco":
+        r = aco(g, start, goal, seed=seed, **options)
+        return r, r.path.astype(np.float64), r.accepted, r.examined, r.steps, r.memory_bytes, r.seed
+    raise ValueError(f"method: unknown planner {method!r}; accepted: {', '.join(METHODS)}")
+
+
+def _smooth(g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, spacing: float, corner_cutting: bool):
+    if not smooth or len(waypoints) == 0:
+        return waypoints, "off"
+    b = bezier(g, waypoints, degree=degree, spacing=spacing, corner_cutting=corner_cutting)
+    return b.points, b.status
+
+
+def plan_3d(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    method: str = "astar",
+    *,
+    seed: int = 0,
+    prune: bool = True,
+    smooth: bool = True,
+    degree: int = 3,
+    spacing: float = 0.5,
+    **options: Any,
+) -> Plan3D:
+    """Plans ``start -> goal`` with ``method`` ("astar": :func:`astar_adaptive`, "rrt":
+    :func:`rrt`, "aco": :func:`aco`; ``options`` go to that planner), then prunes the path with
+    ``prune_floyd`` and smooths it with :func:`bezier` (``degree``, ``spacing``). ``seed`` is
+    passed to RRT and ACO. Works on 2D and 3D grids."""
+    g = _grid(grid)
+    prune, smooth = _bool("prune", prune), _bool("smooth", smooth)
+    corner_cutting = bool(options.get("corner_cutting", False))
+    result, raw, accepted, examined, work, memory, used_seed = _run_planner(g, start, goal, method, seed, options)
+    clock = time.perf_counter()
+    if len(raw) and prune:
+        waypoints = prune_floyd(g, raw, corner_cutting=corner_cutting)
+    else:
+        waypoints = raw
+    path, smoothing = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting)
+    post = time.perf_counter() - clock
+    found = len(raw) > 0
+    return Plan3D(
+        method=method,
+        status=result.status,
+        raw_path=_frozen(raw),
+        raw_length=path_length(raw) if found else math.nan,
+        waypoints=_frozen(np.asarray(waypoints)),
+        path=_frozen(np.asarray(path)),
+        length=path_length(path) if found else math.nan,
+        turning_angle_deg=turning_angle(path) if found else math.nan,
+        smoothing=smoothing,
+        examined=examined,
+        accepted=accepted,
+        elapsed_s=result.elapsed_s,
+        post_s=post,
+        seed=used_seed,
+        work=work,
+        memory_bytes=memory,
+        planner=result,
+    )
+
+
+@dataclass(frozen=True)
+class MissionResult:
+    """A multi-waypoint mission: one :class:`Plan3D` per leg (planned and pruned, not smoothed),
+    the stitched ``waypoints`` and the final ``path`` (the whole route smoothed once, passing
+    through every mission waypoint). ``status`` is "found" when every leg was; ``length`` and
+    ``turning_angle_deg`` are of ``path``; the return-rate counters and times are summed over the
+    legs. Leg i used seed ``seed + i`` (RRT, ACO)."""
+
+    method: str
+    status: str
+    legs: tuple[Plan3D, ...] = field(repr=False)
+    waypoints: np.ndarray = field(repr=False)
+    path: np.ndarray = field(repr=False)
+    length: float
+    turning_angle_deg: float
+    smoothing: str
+    examined: int
+    accepted: int
+    elapsed_s: float
+    post_s: float
+    seed: int | None
+
+    @property
+    def found(self) -> bool:
+        return self.status == "found"
+
+    @property
+    def raw_length(self) -> float:
+        return float(sum(leg.raw_length for leg in self.legs))
+
+    @property
+    def search_return_rate(self) -> float:
+        return _rate(self.accepted, self.examined)
+
+
+def mission_3d(
+    grid: Any,
+    waypoints: Sequence[Sequence[int]],
+    method: str = "astar",
+    *,
+    seed: int = 0,
+    smooth: bool = True,
+    degree: int = 3,
+    spacing: float = 0.5,
+    **options: Any,
+) -> MissionResult:
+    """Flies ``waypoints[0] -> waypoints[1] -> ... -> waypoints[-1]`` (paper, Tables 10-11):
+    plans each leg with ``method`` (as in :func:`plan_3d`, leg i with seed ``seed + i``), prunes
+    each leg on its own so that every mission waypoint stays a joint, stitches the legs, and
+    smooths the whole route with one :func:`bezier` curve, which interpolates its joints and so
+    passes through every mission waypoint, with a continuous tangent there too. A leg that fails
+    makes the mission's status that leg's status and leaves ``path`` empty. Works in 2D too."""
+    g = _grid(grid)
+    seed = _int("seed", seed, 0, _SEED_LIMIT)
+    points = [tuple(p) for p in waypoints]
+    if len(points) < 2:
+        raise ValueError(f"waypoints: a mission needs at least 2 points (start and destination), got {len(points)}")
+    legs = []
+    for i, (a, b) in enumerate(zip(points[:-1], points[1:])):
+        leg = plan_3d(g, a, b, method, seed=(seed + i) % _SEED_LIMIT, smooth=False, **options)
+        legs.append(leg)
+        if not leg.found:
+            break
+    status = next((leg.status for leg in legs if not leg.found), "found")
+    corner_cutting = bool(options.get("corner_cutting", False))
+    clock = time.perf_counter()
+    if status == "found":
+        stitched = np.concatenate([legs[0].waypoints] + [leg.waypoints[1:] for leg in legs[1:]])
+        path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting)
+        length, turning = path_length(path), turning_angle(path)
+    else:
+        stitched = np.zeros((0, g.ndim))
+        path, smoothing, length, turning = stitched, "off", math.nan, math.nan
+    post = time.perf_counter() - clock + sum(leg.post_s for leg in legs)
+    return MissionResult(
+        method=method,
+        status=status,
+        legs=tuple(legs),
+        waypoints=_frozen(np.asarray(stitched, dtype=np.float64)),
+        path=_frozen(np.asarray(path, dtype=np.float64)),
+        length=length,
+        turning_angle_deg=turning,
+        smoothing=smoothing,
+        examined=sum(leg.examined for leg in legs),
+        accepted=sum(leg.accepted for leg in legs),
+        elapsed_s=sum(leg.elapsed_s for leg in legs),
+        post_s=post,
+        seed=None if method == "astar" else seed,
+    )

@@ -1,0 +1,127 @@
+"""The paper's 3D environments (method 3, Tables 8-11): 500 x 500 x 500 voxel maps cut from a
+terrain height field, built in Rust.
+
+The paper shows its three maps only as pictures; ours are sums of truncated elliptical Gaussian
+peaks drawn from a fixed seed per map (map 1: eight broad mountains; map 2: 22 narrow hills;
+map 3: twelve peaks and five no-fly cylinders reaching the top of the cube). Voxel
+``(x, y, z)`` is blocked when ``z <= surface(x, y)`` (so the ground layer ``z = 0`` always is)
+or when it lies in a no-fly cylinder. Peaks and cylinders were placed by rejection so that every
+query point of Tables 8-11 is free with a margin; nothing was fitted to the paper's results.
+``size`` scales the whole scene (and the query points, see :func:`paper_3d_queries`) by
+``size / 500``, for fast tests on e.g. 100^3 grids.
+"""
+from __future__ import annotations
+
+import operator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._core import OccupancyGrid
+
+__all__ = [
+    "MAPS",
+    "MISSION",
+    "PAPER_SIZE",
+    "SINGLE_TARGET",
+    "NoFlyZone",
+    "PaperQueries",
+    "TerrainSurface",
+    "paper_3d",
+    "paper_3d_queries",
+    "paper_3d_surface",
+]
+
+PAPER_SIZE = 500
+MAPS = (1, 2, 3)
+# Paper, Tables 8-9: start and goal; Tables 10-11: start, two waypoints, destination.
+SINGLE_TARGET = ((10, 10, 1), (440, 380, 50))
+MISSION = ((10, 10, 50), (100, 150, 120), (100, 350, 20), (430, 150, 50))
+
+
+@dataclass(frozen=True)
+class NoFlyZone:
+    """A vertical no-fly cylinder over ``(x, y)`` of ``radius``, from the ground up to ``top``
+    (cells of the grid it was scaled to)."""
+
+    x: float
+    y: float
+    radius: float
+    top: float
+
+
+@dataclass(frozen=True)
+class TerrainSurface:
+    """The height field of a map (``heights[x, y]`` in cells, before rounding to voxels) and its
+    no-fly zones, for plots."""
+
+    k: int
+    size: int
+    heights: np.ndarray = field(repr=False)
+    no_fly: tuple[NoFlyZone, ...]
+
+
+@dataclass(frozen=True)
+class PaperQueries:
+    """The query points on a ``size``-sided grid: ``start``/``goal`` of Tables 8-9 and the
+    ``mission`` waypoints of Tables 10-11 (paper coordinates times ``size / 500``, rounded;
+    altitude at least 1)."""
+
+    size: int
+    start: tuple[int, int, int]
+    goal: tuple[int, int, int]
+    mission: tuple[tuple[int, int, int], ...]
+
+
+def _map_number(k: Any) -> int:
+    if isinstance(k, bool):
+        raise TypeError("k: expected the map number 1, 2 or 3, got bool")
+    try:
+        k = operator.index(k)
+    except TypeError:
+        raise TypeError(f"k: expected the map number 1, 2 or 3, got {type(k).__name__}") from None
+    if k not in MAPS:
+        raise ValueError(f"k: the paper has maps 1, 2 and 3, got {k}")
+    return k
+
+
+def _size(size: Any) -> int:
+    if isinstance(size, bool):
+        raise TypeError("size: expected an integer number of cells per axis, got bool")
+    try:
+        size = operator.index(size)
+    except TypeError:
+        raise TypeError(f"size: expected an integer number of cells per axis, got {type(size).__name__}") from None
+    if not 16 <= size <= 1000:
+        raise ValueError(f"size: must be an integer from 16 to 1000 cells per axis, got {size}")
+    return size
+
+
+def paper_3d(k: int, *, size: int = PAPER_SIZE, no_fly: bool = True) -> OccupancyGrid:
+    """Map ``k`` (1, 2 or 3) as a ``size``^3 :class:`OccupancyGrid` indexed ``[x, y, z]``.
+
+    Built in Rust at one byte per voxel (about 0.6 s and 126 MB for the paper's 500^3) and
+    returned without a NumPy copy; ``to_numpy()`` gives the bool array if needed. ``no_fly=False``
+    leaves out map 3's no-fly cylinders. Deterministic: equal arguments give equal grids.
+    """
+    if not isinstance(no_fly, (bool, np.bool_)):
+        raise TypeError(f"no_fly: expected True or False, got {type(no_fly).__name__}")
+    return _core.paper_terrain(_map_number(k), _size(size), bool(no_fly))
+
+
+def paper_3d_surface(k: int, *, size: int = PAPER_SIZE) -> TerrainSurface:
+    """The height field and no-fly zones of map ``k`` on a ``size``-sided grid."""
+    k, size = _map_number(k), _size(size)
+    heights, zones = _core.paper_terrain_surface(k, size)
+    heights.flags.writeable = False
+    return TerrainSurface(k, size, heights, tuple(NoFlyZone(*z) for z in zones))
+
+
+def paper_3d_queries(size: int = PAPER_SIZE) -> PaperQueries:
+    """The start, goal and mission points of Tables 8-11 scaled to a ``size``-sided grid; at
+    ``size=500`` they are the paper's own. Free on every map at every size."""
+    single, mission = _core.paper_terrain_points(_size(size))
+    cells = [tuple(int(v) for v in p) for p in single + mission]
+    return PaperQueries(size, cells[0], cells[1], tuple(cells[2:]))

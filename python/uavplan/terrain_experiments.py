@@ -1,0 +1,677 @@
+"""The paper's method-3 results (Tables 8-11) re-run on our 3D terrain maps, beside the paper's
+values; the paper's claims checked; the adaptive-weight A* against the MovingAI 3D optima; and
+the performance of the 500^3 queries.
+
+Every planner goes through the same pipeline (:func:`uavplan.planners3d.plan_3d`: plan, prune
+with the improved Floyd algorithm, smooth with the piecewise Bezier curve), so path lengths are
+those of the final, smoothed paths; raw planner lengths are reported beside them. RRT, RRT* and
+ACO are run over :data:`SEEDS` and reported as mean and standard deviation; A* is deterministic.
+:func:`reproduce_tables` backs ``uavplan reproduce`` for the tables "8".."11" and the extra
+reports "claims3d", "beta3d", "movingai3d" and "perf3d".
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from functools import partial
+from pathlib import Path
+from typing import Any, Callable, Union
+
+import numpy as np
+
+from . import _core
+from .experiments import Table
+from .maps import load_movingai, load_movingai_scenarios, movingai_dir
+from .planners3d import (
+    DEFAULT_BETA,
+    MissionResult,
+    Plan3D,
+    aco,
+    astar_adaptive,
+    mission_3d,
+    plan_3d,
+    rrt,
+)
+from .planning import astar, astar_many
+from .result import PlanResult
+from .terrain import MAPS, PAPER_SIZE, paper_3d, paper_3d_queries
+
+__all__ = [
+    "PAPER_TABLE8",
+    "PAPER_TABLE9",
+    "PAPER_TABLE10",
+    "PAPER_TABLE11",
+    "PLANNERS",
+    "REPORTS",
+    "SEEDS",
+    "Runs",
+    "beta_study",
+    "claims",
+    "movingai_3d",
+    "performance",
+    "reproduce_tables",
+    "run_queries",
+    "table8",
+    "table9",
+    "table10",
+    "table11",
+]
+
+# Paper, Tables 8-11, per map: (ACO, RRT, improved A*).
+PAPER_TABLE8 = {1: (642.670, 730.793, 614.025), 2: (673.961, 650.804, 629.980), 3: (647.286, 632.340, 602.328)}
+PAPER_TABLE9 = {1: (0.647, 0.435, 0.810), 2: (0.641, 0.567, 0.890), 3: (0.649, 0.916, 0.931)}
+PAPER_TABLE10 = {1: (965.729, 892.570, 868.210), 2: (982.745, 892.271, 873.935), 3: (997.323, 940.061, 895.754)}
+PAPER_TABLE11 = {1: (0.676, 0.691, 0.937), 2: (0.667, 0.486, 0.935), 3: (0.665, 0.424, 0.925)}
+_PAPER_COLUMN = {"aco": 0, "rrt": 1, "astar": 2}
+
+SEEDS = tuple(range(5))
+# RRT* is our stronger sampling baseline (not in the paper); its budget gives it about the run
+# time of ACO.
+RRT_STAR_SAMPLES = 60_000
+# Planner name -> (plan_3d method, options, label); table order.
+PLANNERS: Mapping[str, tuple[str, Mapping[str, Any], str]] = {
+    "aco": ("aco", {}, "ACO"),
+    "rrt": ("rrt", {}, "RRT"),
+    "rrt_star": ("rrt", {"variant": "rrt_star", "max_samples": RRT_STAR_SAMPLES}, "RRT* (ours, stronger baseline)"),
+    "astar": ("astar", {}, "Improved A* (adaptive w)"),
+}
+REPORTS = ("8", "9", "10", "11", "claims3d", "beta3d", "movingai3d", "perf3d")
+MOVINGAI_3D = ("Simple", "Complex", "A1", "BC1", "DA1")
+
+Result3D = Union[Plan3D, MissionResult]
+
+
+@dataclass(frozen=True)
+class Runs:
+    """Every planner run of one query kind on the three maps.
+
+    ``kind`` is "single" (Tables 8-9: start -> goal) or "mission" (Tables 10-11: four points).
+    ``results[(k, planner)]`` holds one result per seed (one for A*). ``optimum[k]`` is the
+    grid-optimal cost of the query on map k (A* with w = 1, summed over a mission's legs) and
+    ``optimum_expanded[k]`` that search's expansions; ``build_s[k]`` the map's build time;
+    ``wall_s`` the wall time of everything."""
+
+    kind: str
+    size: int
+    seeds: tuple[int, ...]
+    results: Mapping[tuple[int, str], tuple[Result3D, ...]] = field(repr=False)
+    optimum: Mapping[int, float]
+    optimum_expanded: Mapping[int, int]
+    build_s: Mapping[int, float]
+    wall_s: float
+
+
+def _progress(enabled: bool) -> Callable[[str], None]:
+    def say(message: str) -> None:
+        if enabled:
+            print(f"[method 3] {message}", file=sys.stderr, flush=True)
+
+    return say
+
+
+def _run_one(grid, queries, kind: str, planner: str, seed: int) -> Result3D:
+    method, options, _ = PLANNERS[planner]
+    if kind == "single":
+        return plan_3d(grid, queries.start, queries.goal, method, seed=seed, **options)
+    return mission_3d(grid, queries.mission, method, seed=seed, **options)
+
+
+def run_queries(
+    kind: str = "single",
+    *,
+    size: int = PAPER_SIZE,
+    seeds: Sequence[int] = SEEDS,
+    planners: Sequence[str] = tuple(PLANNERS),
+    workers: int | None = None,
+    progress: bool = False,
+) -> Runs:
+    """Runs every planner on every map for the single-target query (``kind="single"``) or the
+    mission (``"mission"``). Stochastic planners run once per seed, on ``workers`` threads
+    (default: the CPU count; results do not depend on it, run times do a little)."""
+    if kind not in ("single", "mission"):
+        raise ValueError(f"kind: expected 'single' or 'mission', got {kind!r}")
+    unknown = [p for p in planners if p not in PLANNERS]
+    if unknown:
+        raise ValueError(f"planners: unknown {unknown}; accepted: {', '.join(PLANNERS)}")
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds:
+        raise ValueError("seeds: need at least one seed")
+    say = _progress(progress)
+    clock = time.perf_counter()
+    queries = paper_3d_queries(size)
+    results: dict[tuple[int, str], tuple[Result3D, ...]] = {}
+    optimum, optimum_expanded, build_s = {}, {}, {}
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        for k in MAPS:
+            t = time.perf_counter()
+            grid = paper_3d(k, size=size)
+            build_s[k] = time.perf_counter() - t
+            say(f"{kind}: map {k} built in {build_s[k]:.2f} s")
+            for planner in planners:
+                runs = (0,) if planner == "astar" else seeds
+                results[(k, planner)] = tuple(pool.map(partial(_run_one, grid, queries, kind, planner), runs))
+                say(f"{kind}: map {k} {planner} done")
+            legs = [(queries.start, queries.goal)] if kind == "single" else list(zip(queries.mission, queries.mission[1:]))
+            best = [astar(grid, a, b, heuristic="octile") for a, b in legs]
+            optimum[k] = float(sum(r.cost for r in best))
+            optimum_expanded[k] = int(sum(r.expanded for r in best))
+    return Runs(kind, size, seeds, results, optimum, optimum_expanded, build_s, time.perf_counter() - clock)
+
+
+def _stats(values: Sequence[float]) -> tuple[float, float]:
+    v = np.asarray([x for x in values if math.isfinite(x)], dtype=float)
+    if v.size == 0:
+        return math.nan, math.nan
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0
+
+
+def _percent(value: float, reference: float) -> float:
+    return 100.0 * (value - reference) / reference if reference and math.isfinite(value) else math.nan
+
+
+def _ensure(runs: Runs | None, kind: str, size: int, seeds: Sequence[int]) -> Runs:
+    if runs is None:
+        return run_queries(kind, size=size, seeds=seeds)
+    if runs.kind != kind:
+        raise ValueError(f"runs: expected the {kind!r} runs, got {runs.kind!r}")
+    return runs
+
+
+def _seed_note(runs: Runs) -> str:
+    return (
+        f"Seeds {list(runs.seeds)} for ACO, RRT and RRT* (mean ± sample std over the runs that found a path); "
+        "A* is deterministic (one run)."
+        + (" Mission leg i uses seed + i." if runs.kind == "mission" else "")
+    )
+
+
+def _setup_note(runs: Runs) -> str:
+    q = paper_3d_queries(runs.size)
+    what = f"start {q.start} -> goal {q.goal}" if runs.kind == "single" else " -> ".join(map(str, q.mission))
+    return (
+        f"Maps: uavplan.terrain.paper_3d(k, size={runs.size}), our own terrain ({runs.size}^3 voxels; the paper's maps are "
+        f"not published, so the columns compare different maps). Query: {what}."
+    )
+
+
+_PLANNER_NOTES = (
+    ("Improved A*: f = g + w h, w = 2 - (2 - 1) expansions / beta, beta = "
+    f"{DEFAULT_BETA:,}, Euclidean h, 26 neighbours, no corner cutting. RRT: goal bias 0.05, step 4% of the side "
+    "(20 cells at 500^3), at most 200,000 samples, stops at the first connection. RRT*: same, OMPL's rewiring radius "
+    f"(rewire factor 1.1), {RRT_STAR_SAMPLES:,} samples. ACO: Ant System, 20 ants x 50 iterations, alpha 1, beta 2, "
+    "rho 0.1, Q 1, tau0 = ants / d(start, goal), visibility 1 / (0.1 + detour of the move), walks of at most "
+    "4 x Chebyshev distance + 100 steps."),
+    ("Every path is pruned (improved Floyd, uavplan.postprocess.prune_floyd) and smoothed (piecewise cubic Bezier, "
+    "uavplan.planners3d.bezier) in the same way; 'raw' is the planner's own path."),
+)
+
+
+def _length_table(runs: Runs, number: int, paper: Mapping[int, tuple[float, ...]]) -> Table:
+    rows = []
+    remarks = []
+    for k in MAPS:
+        for planner, (_, _, label) in PLANNERS.items():
+            results = runs.results.get((k, planner))
+            if results is None:
+                continue
+            found = [r for r in results if r.found]
+            mean, std = _stats([r.length for r in found])
+            raw, _ = _stats([r.raw_length for r in found])
+            secs, _ = _stats([r.elapsed_s for r in results])
+            theirs = paper[k][_PAPER_COLUMN[planner]] if planner in _PAPER_COLUMN else None
+            repaired = sum(r.smoothing == "repaired" for r in found)
+            fallback = sum(r.smoothing == "polyline" for r in found)
+            if fallback:
+                remarks.append(f"Map {k}, {label}: {fallback} smoothing fallback(s) to the pruned polyline.")
+            rows.append(
+                (
+                    f"Map {k}",
+                    label,
+                    theirs,
+                    mean,
+                    std if planner != "astar" else None,
+                    f"{len(found)}/{len(results)}",
+                    None if theirs is None else _percent(mean, theirs),
+                    raw,
+                    _percent(mean, runs.optimum[k]) if runs.optimum[k] else None,
+                    secs,
+                    repaired,
+                )
+            )
+    optimum = "; ".join(f"map {k} {runs.optimum[k]:.3f}" for k in MAPS)
+    what = "single-target" if runs.kind == "single" else "multi-target mission"
+    return Table(
+        title=f"Table {number}: path length / m (cells) of the {what} query, ours beside the paper's",
+        columns=(
+            "Map",
+            "Planner",
+            "Paper",
+            "Ours (mean)",
+            "Ours (std)",
+            "Found",
+            "Δ vs paper %",
+            "Raw planner length (mean)",
+            "Final vs grid optimum %",
+            "Planner time / s (mean)",
+            "Bezier repaired",
+        ),
+        rows=tuple(rows),
+        notes=(
+            _setup_note(runs),
+            *_PLANNER_NOTES,
+            _seed_note(runs),
+            (f"Grid optimum: cost of the optimal 26-connected grid path (A*, w = 1): {optimum}. The final paths are "
+            "any-angle after pruning, hence shorter than it."),
+            "Δ vs paper: (ours - paper) / paper. Planner time: measured in Rust, runs sharing the cores.",
+            *remarks,
+        ),
+    )
+
+
+def _rate_table(runs: Runs, number: int, paper: Mapping[int, tuple[float, ...]]) -> Table:
+    rows = []
+    for k in MAPS:
+        for planner, (_, _, label) in PLANNERS.items():
+            results = runs.results.get((k, planner))
+            if results is None:
+                continue
+            mean, std = _stats([r.search_return_rate for r in results])
+            examined, _ = _stats([r.examined for r in results])
+            accepted, _ = _stats([r.accepted for r in results])
+            theirs = paper[k][_PAPER_COLUMN[planner]] if planner in _PAPER_COLUMN else None
+            rows.append(
+                (
+                    f"Map {k}",
+                    label,
+                    theirs,
+                    mean,
+                    std if planner != "astar" else None,
+                    None if theirs is None else _percent(mean, theirs),
+                    accepted,
+                    examined,
+                )
+            )
+    what = "single-target" if runs.kind == "single" else "multi-target mission"
+    return Table(
+        title=f"Table {number}: search return rate of the {what} query, ours beside the paper's",
+        columns=("Map", "Planner", "Paper", "Ours (mean)", "Ours (std)", "Δ vs paper %", "Accepted (mean)", "Examined (mean)"),
+        rows=tuple(rows),
+        notes=(
+            _setup_note(runs),
+            ("Search return rate = accepted / examined candidate points, one definition for all planners: a candidate is "
+            "examined each time a planner considers moving to it and accepted when the move is collision-free and the point "
+            "is new to the search. A*: the 26 neighbours of every expansion; accepted = pushed on the open list (generated - 1). "
+            "ACO: the 26 neighbours at every ant step; accepted = legal and not yet visited by that ant. RRT/RRT*: each "
+            "extension's new point (and each goal connection); accepted = its segment passes line_of_sight and it joins the tree."),
+            _PLANNER_NOTES[0],
+            _seed_note(runs) + (" A mission's rate pools the counts of its legs." if runs.kind == "mission" else ""),
+            "Δ vs paper: (ours - paper) / paper.",
+        ),
+    )
+
+
+def table8(runs: Runs | None = None, *, size: int = PAPER_SIZE, seeds: Sequence[int] = SEEDS) -> Table:
+    """Table 8: path lengths of the single-target query (runs from :func:`run_queries`, made if
+    not given)."""
+    return _length_table(_ensure(runs, "single", size, seeds), 8, PAPER_TABLE8)
+
+
+def table9(runs: Runs | None = None, *, size: int = PAPER_SIZE, seeds: Sequence[int] = SEEDS) -> Table:
+    """Table 9: search return rates of the single-target query."""
+    return _rate_table(_ensure(runs, "single", size, seeds), 9, PAPER_TABLE9)
+
+
+def table10(runs: Runs | None = None, *, size: int = PAPER_SIZE, seeds: Sequence[int] = SEEDS) -> Table:
+    """Table 10: path lengths of the multi-target mission."""
+    return _length_table(_ensure(runs, "mission", size, seeds), 10, PAPER_TABLE10)
+
+
+def table11(runs: Runs | None = None, *, size: int = PAPER_SIZE, seeds: Sequence[int] = SEEDS) -> Table:
+    """Table 11: search return rates of the multi-target mission."""
+    return _rate_table(_ensure(runs, "mission", size, seeds), 11, PAPER_TABLE11)
+
+
+def _mean(runs: Runs, k: int, planner: str, attr: str) -> float:
+    results = runs.results[(k, planner)]
+    return _stats([getattr(r, attr) for r in results if r.found or attr == "search_return_rate"])[0]
+
+
+def claims(single: Runs, mission: Runs) -> Table:
+    """The paper's statements about Tables 8-11, each with the paper's numbers and ours."""
+    rows = []
+
+    def add(claim: str, paper_value: str, ours: str, held: bool) -> None:
+        rows.append((claim, paper_value, ours, "yes" if held else "no"))
+
+    for runs, tl, tr in ((single, 8, 9), (mission, 10, 11)):
+        for attr, table, better in (("length", tl, "shorter"), ("search_return_rate", tr, "higher")):
+            for base in ("aco", "rrt"):
+                values = [(k, _mean(runs, k, "astar", attr), _mean(runs, k, base, attr)) for k in MAPS]
+                if attr == "length":
+                    held = all(a < b for _, a, b in values)
+                else:
+                    held = all(a > b for _, a, b in values)
+                ours = "; ".join(f"map {k}: {a:.3f} vs {b:.3f}" for k, a, b in values)
+                paper = {8: PAPER_TABLE8, 9: PAPER_TABLE9, 10: PAPER_TABLE10, 11: PAPER_TABLE11}[table]
+                theirs = "; ".join(f"map {k}: {paper[k][2]} vs {paper[k][_PAPER_COLUMN[base]]}" for k in MAPS)
+                add(f"Table {table}: A* {better} than {base.upper()} on every map", theirs, ours, held)
+    # Mission: length reductions relative to the baseline, rate increases relative to A*'s rate
+    # (the formulas that give the paper's quoted percentages from its own tables).
+    for base, low, high in (("aco", 10.10, 11.07), ("rrt", 2.05, 4.71)):
+        cut = [100 * (_mean(mission, k, base, "length") - _mean(mission, k, "astar", "length")) / _mean(mission, k, base, "length") for k in MAPS]
+        add(
+            f"Mission: A* shortens the path by {low}%-{high}% vs {base.upper()} ((base - A*) / base)",
+            f"{low}%-{high}%",
+            ", ".join(f"{c:.2f}%" for c in cut),
+            all(c > 0 for c in cut),
+        )
+    for base, quoted in (("aco", "about 28%"), ("rrt", "26%-54%")):
+        gain = [
+            100 * (_mean(mission, k, "astar", "search_return_rate") - _mean(mission, k, base, "search_return_rate"))
+            / _mean(mission, k, "astar", "search_return_rate")
+            for k in MAPS
+        ]
+        add(
+            f"Mission: A* raises the search return rate by {quoted} vs {base.upper()} ((A* - base) / A*)",
+            quoted,
+            ", ".join(f"{g:.1f}%" for g in gain),
+            all(g > 0 for g in gain),
+        )
+    return Table(
+        title="Method 3: the paper's claims on Tables 8-11, checked on our maps",
+        columns=("Claim", "Paper", "Ours (A* vs baseline, means)", "Held on our maps"),
+        rows=tuple(rows),
+        notes=(
+            "'Held' asks only the direction of the comparison on every map (the size of the effect is in the 'Ours' column).",
+            "Lengths are those of the final, pruned and smoothed paths; rates as defined under Table 9.",
+        ),
+    )
+
+
+def _adaptive_with_beta(grid: Any, start: Any, goal: Any, *, beta: int) -> PlanResult:
+    return astar_adaptive(grid, start, goal, beta=beta)
+
+
+def beta_study(
+    *, size: int = PAPER_SIZE, betas: Sequence[int] = (1_000, 10_000, 100_000, DEFAULT_BETA), kind: str = "single"
+) -> Table:
+    """The adaptive weight against constant weights: cost, expansions and status of the A*
+    search alone (no post-processing) for several beta, w = 2 and w = 1, on every map."""
+    queries = paper_3d_queries(size)
+    legs = [(queries.start, queries.goal)] if kind == "single" else list(zip(queries.mission, queries.mission[1:]))
+    variants: list[tuple[str, Callable[[Any, Any, Any], PlanResult]]] = [
+        (f"adaptive, beta = {b:,}", partial(_adaptive_with_beta, beta=b)) for b in betas
+    ]
+    variants += [
+        ("constant w = 2", partial(astar, heuristic="euclidean", weight=2.0)),
+        ("traditional, w = 1", partial(astar, heuristic="euclidean")),
+    ]
+    rows = []
+    for k in MAPS:
+        grid = paper_3d(k, size=size)
+        for label, run in variants:
+            results = [run(grid, a, z) for a, z in legs]
+            statuses = sorted({r.status for r in results})
+            rows.append(
+                (
+                    f"Map {k}",
+                    label,
+                    ",".join(statuses),
+                    float(sum(r.cost for r in results)),
+                    int(sum(r.expanded for r in results)),
+                    float(sum(r.elapsed_s for r in results)),
+                    int(max(r.memory_bytes for r in results)),
+                )
+            )
+    return Table(
+        title=f"Method 3: adaptive weight vs constant weights ({'single-target query' if kind == 'single' else 'mission legs'}, A* alone)",
+        columns=("Map", "Weighting", "Status", "Grid cost", "Expanded", "Time / s", "Search memory / bytes"),
+        rows=tuple(rows),
+        notes=(
+            (f"Maps: paper_3d(k, size={size}); Euclidean h, 26 neighbours, no corner cutting. Adaptive: w = 2 - (2 - 1) alpha / beta; "
+            "beta is also the budget, so a too small beta ends the search with status budget_exhausted."),
+            "Costs are of the raw grid paths (no pruning or smoothing), summed over the legs for a mission.",
+        ),
+    )
+
+
+def movingai_3d(
+    *, sample: int = 40, maps: Sequence[str] = MOVINGAI_3D, beta: int = DEFAULT_BETA, directory: Path | None = None
+) -> Table:
+    """Adaptive-weight A* on the MovingAI 3D benchmark (Warframe maps A1, BC1, DA1 and the
+    Simple/Complex maps): its cost against the published optimum over ``sample`` scenarios per
+    map spread evenly over the scenario file, and its expansions against optimal A*."""
+    root = directory or movingai_dir()
+    if root is None or not (Path(root) / "3d").is_dir():
+        raise FileNotFoundError("MovingAI 3D maps not found: set UAVPLAN_MOVINGAI_DIR to the folder holding 3d/")
+    rows = []
+    for name in maps:
+        grid = load_movingai(Path(root) / "3d" / f"{name}.3dmap")
+        scenarios = load_movingai_scenarios(Path(root) / "3d" / f"{name}.3dmap.3dscen")
+        index = np.unique(np.linspace(0, len(scenarios) - 1, min(sample, len(scenarios))).round().astype(int))
+        chosen = [scenarios[i] for i in index]
+        starts, goals = [s.start for s in chosen], [s.goal for s in chosen]
+        clock = time.perf_counter()
+        raw = _core.search_many(
+            grid, starts, goals, heuristic="euclidean", weighting="adaptive", w_max=2.0, w_min=1.0, max_iterations=beta
+        )
+        adaptive = [PlanResult._from_core(r) for r in raw]
+        adaptive_s = time.perf_counter() - clock
+        clock = time.perf_counter()
+        optimal = astar_many(grid, starts, goals, heuristic="octile")
+        optimal_s = time.perf_counter() - clock
+        found = [(r, s) for r, s in zip(adaptive, chosen) if r.found]
+        excess = np.array([100.0 * (r.cost - s.optimal) / s.optimal for r, s in found if s.optimal > 0])
+        check = max(abs(o.cost - s.optimal) for o, s in zip(optimal, chosen))
+        rows.append(
+            (
+                name,
+                len(chosen),
+                len(found),
+                float(excess.mean()) if excess.size else math.nan,
+                float(np.median(excess)) if excess.size else math.nan,
+                float(excess.max()) if excess.size else math.nan,
+                float((excess <= 1e-6).mean()) if excess.size else math.nan,
+                float(np.mean([r.expanded for r in adaptive])),
+                float(np.mean([o.expanded for o in optimal])),
+                adaptive_s,
+                optimal_s,
+                check,
+            )
+        )
+    return Table(
+        title="Method 3: adaptive-weight A* against the MovingAI 3D optima",
+        columns=(
+            "Map",
+            "Scenarios",
+            "Found",
+            "Excess cost mean %",
+            "Excess cost median %",
+            "Excess cost max %",
+            "Share optimal",
+            "Expanded (adaptive, mean)",
+            "Expanded (optimal A*, mean)",
+            "Time adaptive / s",
+            "Time optimal / s",
+            "Optimal A* vs published (max |diff|)",
+        ),
+        rows=tuple(rows),
+        notes=(
+            (f"Scenarios spread evenly over each .3dscen file ({sample} per map at most). Adaptive: w = 2 - alpha / beta, beta = "
+            f"{beta:,}, Euclidean h; optimal: A* with the octile heuristic (w = 1). Both 26-connected without corner cutting "
+            "(the benchmark's rule), run in parallel (astar_many / search_many)."),
+            "Excess cost: (adaptive cost - published optimum) / published optimum. A1, BC1 and DA1 are Warframe maps.",
+        ),
+    )
+
+
+# --- Performance ----------------------------------------------------------------------------
+
+_PROBE = "import json, uavplan.terrain_experiments as t; print(json.dumps(t._probe({kind!r}, {size})))"
+
+
+def _probe(kind: str, size: int) -> dict:
+    """Runs one map-1 query in this (fresh) process and reports times and peak RSS."""
+    import resource
+
+    def rss_mb() -> float:
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+    before = rss_mb()
+    clock = time.perf_counter()
+    grid = paper_3d(1, size=size)
+    build = time.perf_counter() - clock
+    after_build = rss_mb()
+    q = paper_3d_queries(size)
+    clock = time.perf_counter()
+    if kind == "adaptive":
+        r = astar_adaptive(grid, q.start, q.goal)
+        work, memory, status = r.expanded, r.memory_bytes, r.status
+    elif kind == "traditional":
+        r = astar(grid, q.start, q.goal, heuristic="euclidean")
+        work, memory, status = r.expanded, r.memory_bytes, r.status
+    elif kind in ("rrt", "rrt_star"):
+        r = rrt(grid, q.start, q.goal, variant=kind, **({"max_samples": RRT_STAR_SAMPLES} if kind == "rrt_star" else {}))
+        work, memory, status = r.samples, r.memory_bytes, r.status
+    else:
+        r = aco(grid, q.start, q.goal)
+        work, memory, status = r.steps, r.memory_bytes, r.status
+    wall = time.perf_counter() - clock
+    return {
+        "kind": kind,
+        "status": status,
+        "build_s": build,
+        "elapsed_s": r.elapsed_s,
+        "wall_s": wall,
+        "work": int(work),
+        "memory_bytes": int(memory),
+        "rss_start_mb": before,
+        "rss_after_build_mb": after_build,
+        "rss_peak_mb": rss_mb(),
+    }
+
+
+def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "traditional", "rrt", "rrt_star", "aco")) -> Table:
+    """Map 1's single-target query, each planner in a fresh Python process: map build time,
+    planner time, work (expansions / samples / ant steps), search memory and peak RSS."""
+    rows = []
+    for kind in kinds:
+        out = subprocess.run(
+            [sys.executable, "-c", _PROBE.format(kind=kind, size=size)], capture_output=True, text=True, check=True
+        )
+        p = json.loads(out.stdout.strip().splitlines()[-1])
+        rows.append(
+            (
+                kind,
+                p["status"],
+                p["build_s"],
+                p["elapsed_s"],
+                p["wall_s"],
+                p["work"],
+                p["memory_bytes"] / 2**20,
+                p["rss_after_build_mb"],
+                p["rss_peak_mb"],
+                p["rss_peak_mb"] - p["rss_after_build_mb"],
+            )
+        )
+    return Table(
+        title=f"Method 3: performance of map 1's single-target query ({size}^3)",
+        columns=(
+            "Planner",
+            "Status",
+            "Map build / s",
+            "Planner time / s (Rust)",
+            "Call wall time / s",
+            "Work",
+            "Planner memory / MiB",
+            "Peak RSS after build / MiB",
+            "Peak RSS after query / MiB",
+            "RSS growth / MiB",
+        ),
+        rows=tuple(rows),
+        notes=(
+            "Each row is a fresh interpreter: python -c \"" + _PROBE.format(kind="<planner>", size=size) + "\"; "
+            "measured by: python -c \"from uavplan.terrain_experiments import performance; print(performance().to_markdown())\".",
+            ("adaptive: the paper's improved A* (w = 2 - expansions / beta, beta = 1,000,000, Euclidean h); traditional: A* with "
+            "w = 1 (Euclidean h). Work: expansions (A*), samples (RRT), ant steps (ACO). Planner memory: PlanResult.memory_bytes "
+            "(node records + open list) or the tree / pheromone map. RSS: ru_maxrss of the process (peak)."),
+        ),
+    )
+
+
+# --- Reproduction hook ----------------------------------------------------------------------
+
+
+def _names(tables: Iterable[str | int]) -> list[str]:
+    names = []
+    for t in tables:
+        name = str(t).strip()
+        if name not in REPORTS:
+            raise ValueError(f"tables: unknown report {t!r}; method 3 provides {', '.join(REPORTS)}")
+        names.append(name)
+    return names
+
+
+def reproduce_tables(
+    tables: Iterable[str | int], out: str | os.PathLike | None = None, progress: bool = True
+) -> str:
+    """The requested method-3 reports as markdown, in the order given: "8".."11" (the paper's
+    tables, from one set of runs per query kind), "claims3d" (:func:`claims`), "beta3d"
+    (:func:`beta_study`), "movingai3d" (:func:`movingai_3d`) and "perf3d"
+    (:func:`performance`). With ``out`` (a directory, created if missing) also writes
+    ``table8.csv`` .. ``table11.csv``, ``claims3d.csv``, ``beta3d.csv``, ``movingai3d.csv``,
+    ``perf3d.csv``, and for "8" / "10" a 3D figure per map (``table8_map1.png``, ...)."""
+    names = _names(tables)
+    directory = None if out is None else Path(out)
+    if directory is not None:
+        if directory.exists() and not directory.is_dir():
+            raise ValueError(f"out: {directory} exists and is not a directory")
+        directory.mkdir(parents=True, exist_ok=True)
+    clock = time.perf_counter()
+    cache: dict[str, Runs] = {}
+
+    def runs(kind: str) -> Runs:
+        if kind not in cache:
+            cache[kind] = run_queries(kind, progress=progress)
+        return cache[kind]
+
+    parts = []
+    for name in names:
+        if name in ("8", "9", "10", "11"):
+            kind = "single" if name in ("8", "9") else "mission"
+            builder = {"8": table8, "9": table9, "10": table10, "11": table11}[name]
+            table, stem = builder(runs(kind)), f"table{name}"
+        elif name == "claims3d":
+            table, stem = claims(runs("single"), runs("mission")), name
+        elif name == "beta3d":
+            table, stem = beta_study(), name
+        elif name == "movingai3d":
+            table, stem = movingai_3d(), name
+        else:
+            table, stem = performance(), name
+        parts.append(table.to_markdown())
+        if directory is not None:
+            table.to_csv(directory / f"{stem}.csv")
+            if name in ("8", "10"):
+                _figures(directory, stem, runs("single" if name == "8" else "mission"))
+    total = time.perf_counter() - clock
+    parts.append(f"_Method 3 reports {', '.join(names)}: {total:.1f} s wall time._")
+    return "\n\n".join(parts) + "\n"
+
+
+def _figures(directory: Path, stem: str, runs: Runs) -> None:
+    from .terrain_plot import plot_runs
+
+    for k in MAPS:
+        fig = plot_runs(runs, k)
+        fig.savefig(directory / f"{stem}_map{k}.png", dpi=110)
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
