@@ -331,12 +331,8 @@ def reproduce_tables(tables: Iterable[Union[str, int]], out: Optional[Union[str,
     figures: ``table1_five_directions.png`` (Table 1's rule), ``table2_maps_simple.png`` and
     ``table3_maps_complex.png`` (every map with its raw, pruned and B-spline paths).
     """
-    names = _report_names(tables)
-    directory = None if out is None else Path(out)
-    if directory is not None:
-        if directory.exists() and not directory.is_dir():
-            raise ValueError(f"out: {directory} exists and is not a directory")
-        directory.mkdir(parents=True, exist_ok=True)
+    names = report_names(tables)
+    directory = report_directory(out)
     parts = []
     for name in names:
         runs: Sequence[tuple[str, Any, MethodResult, MethodResult]] = ()
@@ -590,19 +586,30 @@ class _Progress:
 # --- Reports --------------------------------------------------------------------------------
 
 
-def _report_names(tables: Iterable[Union[str, int]]) -> list[str]:
+def report_names(tables: Iterable[Union[str, int]], accepted: Sequence[str] = REPORTS, method: str = "method-1") -> list[str]:
+    """The distinct report names in ``tables`` (str or int, in order), each one of ``accepted``."""
     if isinstance(tables, (str, int)):
         tables = [tables]
     names: list[str] = []
     for item in tables:
         name = str(item).strip().lower()
-        if name not in REPORTS:
-            raise ValueError(f"tables: unknown method-1 report {item!r}; accepted: {', '.join(REPORTS)}")
+        if name not in accepted:
+            raise ValueError(f"tables: unknown {method} report {item!r}; accepted: {', '.join(accepted)}")
         if name not in names:
             names.append(name)
     if not names:
-        raise ValueError(f"tables: no report requested; accepted: {', '.join(REPORTS)}")
+        raise ValueError(f"tables: no report requested; accepted: {', '.join(accepted)}")
     return names
+
+
+def report_directory(out: Optional[Union[str, os.PathLike]]) -> Optional[Path]:
+    """``out`` as a directory, created if missing (None stays None)."""
+    directory = None if out is None else Path(out)
+    if directory is not None:
+        if directory.exists() and not directory.is_dir():
+            raise ValueError(f"out: {directory} exists and is not a directory")
+        directory.mkdir(parents=True, exist_ok=True)
+    return directory
 
 
 def _write_figures(directory: Path, name: str, runs: Sequence[tuple[str, Any, MethodResult, MethodResult]]) -> None:

@@ -26,7 +26,7 @@ from typing import Iterable, Optional, Sequence, Union
 
 import numpy as np
 
-from .experiments import Table
+from .experiments import Table, report_directory, report_names
 from .fusion import (
     FusionConfig,
     FusionResult,
@@ -342,12 +342,8 @@ def reproduce_tables(
     report (``table4.csv`` .. ``table7.csv``, ``fusion_claims.csv``, ``fusion_statistics.csv``,
     ``apf_comparison.csv``) and the figures ``table6_fusion_maps_simple.png`` and
     ``table7_fusion_maps_complex.png`` (every map with both paths)."""
-    names = _report_names(tables)
-    directory = None if out is None else Path(out)
-    if directory is not None:
-        if directory.exists() and not directory.is_dir():
-            raise ValueError(f"out: {directory} exists and is not a directory")
-        directory.mkdir(parents=True, exist_ok=True)
+    names = report_names(tables, REPORTS, "method-2")
+    directory = report_directory(out)
     parts = []
     for name in names:
         _note(progress, f"method 2: report {name}")
@@ -572,21 +568,6 @@ def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[st
         "distance from the UAV to a moving disc's surface (min over the flight), to blocked squares for cells. Extra length: "
         "flown length against the same map's flight without obstacles, reached flights only.",
     )
-
-
-def _report_names(tables: Iterable[Union[str, int]]) -> list[str]:
-    if isinstance(tables, (str, int)):
-        tables = [tables]
-    names: list[str] = []
-    for item in tables:
-        name = str(item).strip().lower()
-        if name not in REPORTS:
-            raise ValueError(f"tables: unknown method-2 report {item!r}; accepted: {', '.join(REPORTS)}")
-        if name not in names:
-            names.append(name)
-    if not names:
-        raise ValueError(f"tables: no report requested; accepted: {', '.join(REPORTS)}")
-    return names
 
 
 def _note(enabled: bool, message: str) -> None:

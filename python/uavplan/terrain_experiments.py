@@ -27,7 +27,7 @@ from typing import Any, Callable, Union
 import numpy as np
 
 from . import _core
-from .experiments import Table
+from .experiments import Table, report_directory, report_names
 from .maps import load_movingai, load_movingai_scenarios, movingai_dir
 from .planners3d import (
     DEFAULT_BETA,
@@ -609,16 +609,6 @@ def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "
 # --- Reproduction hook ----------------------------------------------------------------------
 
 
-def _names(tables: Iterable[str | int]) -> list[str]:
-    names = []
-    for t in tables:
-        name = str(t).strip()
-        if name not in REPORTS:
-            raise ValueError(f"tables: unknown report {t!r}; method 3 provides {', '.join(REPORTS)}")
-        names.append(name)
-    return names
-
-
 def reproduce_tables(
     tables: Iterable[str | int], out: str | os.PathLike | None = None, progress: bool = True
 ) -> str:
@@ -628,12 +618,8 @@ def reproduce_tables(
     (:func:`performance`). With ``out`` (a directory, created if missing) also writes
     ``table8.csv`` .. ``table11.csv``, ``claims3d.csv``, ``beta3d.csv``, ``movingai3d.csv``,
     ``perf3d.csv``, and for "8" / "10" a 3D figure per map (``table8_map1.png``, ...)."""
-    names = _names(tables)
-    directory = None if out is None else Path(out)
-    if directory is not None:
-        if directory.exists() and not directory.is_dir():
-            raise ValueError(f"out: {directory} exists and is not a directory")
-        directory.mkdir(parents=True, exist_ok=True)
+    names = report_names(tables, REPORTS, "method-3")
+    directory = report_directory(out)
     clock = time.perf_counter()
     cache: dict[str, Runs] = {}
 
