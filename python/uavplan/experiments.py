@@ -305,10 +305,16 @@ def reproduce(tables: Iterable[Union[str, int]] = ("all",), out: Optional[Union[
                 names.append(n)
     if not names:
         raise ValueError("tables: no report requested; accepted: all, or table numbers 1-11")
-    parts = []
+    # Consecutive reports of one method go to its hook together, so that it can share its runs
+    # between them (Tables 8 and 9 come from one set of 3D runs).
+    batches: list[tuple[Callable[..., str], list[str]]] = []
     for name in names:
         hook = next(h for group, h in hooks if name in group)
-        parts.append(hook([name], out=out, progress=progress).strip())
+        if batches and batches[-1][0] is hook:
+            batches[-1][1].append(name)
+        else:
+            batches.append((hook, [name]))
+    parts = [hook(batch, out=out, progress=progress).strip() for hook, batch in batches]
     return "\n\n".join(parts) + "\n"
 
 
