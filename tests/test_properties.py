@@ -258,11 +258,10 @@ ROOM, PERIOD, ROOMS = 6, 7, 23  # rooms of 6^3 cells behind one-cell walls, 23 p
 
 @functools.lru_cache(maxsize=1)
 def world():
-    """A 3D grid large enough (over 2^22 cells with padding) that searches store their nodes in
-    bricks, made of many small random rooms walled off from each other; the rooms straddle the
-    8^3 bricks in every way."""
+    """A large 3D grid (3D searches store their nodes in 8^3 bricks allocated on first touch),
+    made of many small random rooms walled off from each other; the rooms straddle the bricks in
+    every way and the search touches thousands of them."""
     shape = (ROOMS * PERIOD + 1, ROOMS * PERIOD + 1, ROOMS * PERIOD + 2)
-    assert math.prod(n + 2 for n in shape) > 1 << 22
     rng = np.random.default_rng(2024)
     density = rng.uniform(0.0, 0.4, (ROOMS,) * 3)
     coords = np.indices(shape, sparse=True)

@@ -1,7 +1,7 @@
 //! Search state that repeated queries reuse without paying for the whole grid each time: dense
-//! records with generation stamps for 2D and small 3D grids, and bricks allocated on first touch
-//! for large 3D grids, so a query on a 500^3 grid pays for the region it explores, not for 125
-//! million voxels.
+//! records with generation stamps for 2D grids, and bricks allocated on first touch for 3D
+//! grids, so a query on a 500^3 grid pays for the region it explores, not for 125 million
+//! voxels, and a short query on a large voxel map does not first initialise a record per voxel.
 use crate::grid::OccupancyGrid;
 use std::sync::Mutex;
 
@@ -10,9 +10,6 @@ use super::open_list::OpenList;
 
 const NO_PAGE: u32 = u32::MAX;
 pub(crate) const NO_PARENT: u8 = u8::MAX;
-/// Grids up to this many cells (and every 2D grid) keep one record per cell; larger 3D grids
-/// allocate records brick by brick.
-const DENSE_LIMIT: usize = 1 << 22;
 
 /// Per-cell search record.
 #[derive(Debug, Clone, Copy)]
@@ -149,7 +146,7 @@ impl Workspace {
     ) -> (Store<'_>, &mut OpenList<OpenEntry>) {
         let padded = grid.padded_dims();
         let cells: usize = padded.iter().product();
-        let store = if grid.ndim() == 2 || cells <= DENSE_LIMIT {
+        let store = if grid.ndim() == 2 {
             self.dense.reset(cells);
             Store::Dense(&mut self.dense)
         } else {
