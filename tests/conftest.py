@@ -5,7 +5,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from uavplan.maps import movingai_dir
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

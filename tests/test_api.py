@@ -9,10 +9,9 @@ import math
 
 import numpy as np
 import pytest
-from scipy import ndimage
-
 import uavplan
 from pathcheck import assert_valid_grid_path, path_cost, reference_cost
+from scipy import ndimage
 from uavplan import _core
 from uavplan.result import PlanResult
 

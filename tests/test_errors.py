@@ -10,11 +10,10 @@ import warnings
 
 import numpy as np
 import pytest
+import uavplan
 from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
-
-import uavplan
 from uavplan import _core
 
 # When a hypothesis test fails, its pytest plugin imports libcst to suggest an @example patch;

@@ -6,10 +6,9 @@ import math
 
 import numpy as np
 import pytest
+import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-import uavplan
 from uavplan import fusion, fusion_experiments
 from uavplan.fusion import FusionConfig, MovingObstacle
 from uavplan.paper_maps import paper_2d

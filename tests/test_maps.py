@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from uavplan.maps import Scenario, load_movingai, load_movingai_scenarios, movingai_dir
 
 DATA = Path(__file__).resolve().parent / "data"

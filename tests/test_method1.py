@@ -13,9 +13,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from pathcheck import assert_valid_grid_path, reference_cost
-
 import uavplan
+from pathcheck import assert_valid_grid_path, reference_cost
 from uavplan import _core, experiments, line_of_sight
 from uavplan.methods import (
     PAPER_DIRECTIONS,

@@ -9,9 +9,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 import uavplan
-from pathcheck import assert_valid_grid_path, grid_path_problem, path_cost, reference_cost
+from pathcheck import (
+    assert_valid_grid_path,
+    grid_path_problem,
+    path_cost,
+    reference_cost,
+)
 from uavplan.maps import load_movingai, load_movingai_scenarios
 
 DATA = Path(__file__).resolve().parent / "data"

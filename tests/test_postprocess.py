@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from uavplan import OccupancyGrid, astar, line_of_sight
 from uavplan.metrics import path_length
 from uavplan.postprocess import SmoothResult, bspline, prune_floyd

@@ -12,13 +12,12 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import uavplan
 from hypothesis import HealthCheck, event, given, note, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
-from scipy.sparse.csgraph import dijkstra
-
-import uavplan
 from pathcheck import assert_valid_grid_path, move_graph, path_cost, reference_cost
+from scipy.sparse.csgraph import dijkstra
 
 # When a hypothesis test fails, its pytest plugin imports libcst to suggest an @example patch;
 # libcst 1.0 warns on import (mypy_extensions.TypedDict is deprecated), and warnings-as-errors

@@ -8,7 +8,6 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-
 import uavplan
 from pathcheck import assert_valid_grid_path, reference_cost
 

@@ -3,7 +3,16 @@
 Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
 cell units. Plotting lives in :mod:`uavplan.plot` and is imported only when asked for.
 """
-from . import experiments, fusion, maps, methods, metrics, planners3d, postprocess, terrain
+from . import (
+    experiments,
+    fusion,
+    maps,
+    methods,
+    metrics,
+    planners3d,
+    postprocess,
+    terrain,
+)
 from ._core import OccupancyGrid
 from .planning import HEURISTICS, astar, astar_many, line_of_sight
 from .result import PlanResult

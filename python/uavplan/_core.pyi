@@ -1,5 +1,6 @@
 """Type stubs of the Rust core (uavplan._core). Hand-written; keep in sync with src/py/."""
-from typing import Any, Optional, Sequence
+from collections.abc import Sequence
+from typing import Any, Optional
 
 import numpy as np
 import numpy.typing as npt

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Optional, Sequence
+from typing import Optional
 
 __all__ = ["main"]
 
@@ -82,7 +83,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except (ValueError, TypeError, IndexError, FileNotFoundError) as exc:
+    except (ValueError, TypeError, IndexError, FileNotFoundError, ModuleNotFoundError) as exc:
         print(f"uavplan {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

@@ -15,10 +15,11 @@ import numbers
 import os
 import sys
 import time
+from collections.abc import Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, Optional, Sequence, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
@@ -289,6 +290,8 @@ def reproduce(tables: Iterable[Union[str, int]] = ("all",), out: Optional[Union[
     then every beyond-the-paper report). With ``out`` (a directory) each method also writes its
     CSV files and PNG figures there. Backs ``uavplan reproduce``.
     """
+    if out is not None:
+        _require_matplotlib()
     hooks = _report_hooks()
     requested = [tables] if isinstance(tables, (str, int)) else list(tables)
     names: list[str] = []
@@ -316,6 +319,17 @@ def reproduce(tables: Iterable[Union[str, int]] = ("all",), out: Optional[Union[
             batches.append((hook, [name]))
     parts = [hook(batch, out=out, progress=progress).strip() for hook, batch in batches]
     return "\n\n".join(parts) + "\n"
+
+
+def _require_matplotlib() -> None:
+    """Figures need matplotlib, which is an extra: say so before any work is done."""
+    try:
+        import matplotlib  # noqa: F401
+    except ModuleNotFoundError:
+        raise ModuleNotFoundError(
+            "out: writing figures needs matplotlib; install it with pip install 'uavplan[plot]', "
+            "or leave out the output directory"
+        ) from None
 
 
 def _report_hooks() -> list[tuple[tuple[str, ...], Callable[..., str]]]:

@@ -21,8 +21,8 @@ import numbers
 import os
 import sys
 import time
-from pathlib import Path
-from typing import Iterable, Optional, Sequence, Union
+from collections.abc import Iterable, Sequence
+from typing import Optional, Union
 
 import numpy as np
 

@@ -2,7 +2,8 @@
 A* path and the fusion trajectory, one flight among moving obstacles, and its animation."""
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence
+from collections.abc import Sequence
+from typing import Any, Optional
 
 import numpy as np
 

@@ -12,16 +12,17 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Optional, Sequence
+from typing import Any, Optional
 
 import numpy as np
 
 from . import _core
 from ._core import OccupancyGrid
 from .metrics import path_length, turning_angle
-from .planning import astar
 from .planners3d import mission_3d
+from .planning import astar
 from .postprocess import SmoothResult, bspline, prune_floyd
 from .result import PlanResult
 

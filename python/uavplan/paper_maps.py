@@ -15,7 +15,7 @@ import numpy as np
 
 from .planning import astar, line_of_sight
 
-__all__ = ["PAPER_SIZES", "PAPER_KINDS", "paper_2d", "random_2d"]
+__all__ = ["PAPER_KINDS", "PAPER_SIZES", "paper_2d", "random_2d"]
 
 PAPER_SIZES = (20, 30, 40, 50)
 PAPER_KINDS = ("simple", "complex")

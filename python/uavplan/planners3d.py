@@ -24,8 +24,6 @@ the search; the rate is accepted / examined.
 from __future__ import annotations
 
 import math
-import numbers
-import operator
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -34,6 +32,7 @@ from typing import Any, Literal, Union
 import numpy as np
 
 from . import _core
+from ._args import flag, frozen, integer, real
 from ._core import OccupancyGrid
 from .metrics import path_length, turning_angle
 from .postprocess import prune_floyd
@@ -68,38 +67,8 @@ def _grid(grid: Any) -> OccupancyGrid:
     return grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
 
 
-def _int(what: str, value: Any, low: int, high: int | None = None) -> int:
-    if isinstance(value, bool):
-        raise TypeError(f"{what}: expected an integer, got bool")
-    try:
-        value = operator.index(value)
-    except TypeError:
-        raise TypeError(f"{what}: expected an integer, got {type(value).__name__}") from None
-    if value < low or (high is not None and value >= high):
-        bound = f"from {low}" + (f" to {high - 1}" if high is not None else " up")
-        raise ValueError(f"{what}: must be an integer {bound}, got {value}")
-    return value
-
-
-def _float(what: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{what}: expected a real number, got {type(value).__name__}")
-    return float(value)
-
-
-def _bool(what: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{what}: expected True or False, got {type(value).__name__}")
-    return bool(value)
-
-
 def _rate(accepted: int, examined: int) -> float:
     return accepted / examined if examined else math.nan
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a.flags.writeable = False
-    return a
 
 
 # --- A* -------------------------------------------------------------------------------------
@@ -125,10 +94,10 @@ def astar_adaptive(
         goal,
         heuristic=heuristic,
         weighting="adaptive",
-        w_max=_float("w_max", w_max),
-        w_min=_float("w_min", w_min),
-        max_iterations=_int("beta", beta, 1),
-        corner_cutting=_bool("corner_cutting", corner_cutting),
+        w_max=real("w_max", w_max),
+        w_min=real("w_min", w_min),
+        max_iterations=integer("beta", beta, 1),
+        corner_cutting=flag("corner_cutting", corner_cutting),
     )
     return PlanResult._from_core(raw)
 
@@ -202,17 +171,17 @@ def rrt(
         start,
         goal,
         variant=variant,
-        step=_float("step", step),
-        goal_bias=_float("goal_bias", goal_bias),
-        max_samples=_int("max_samples", max_samples, 1, _SEED_LIMIT),
-        time_limit_s=_float("time_limit_s", time_limit_s),
-        seed=_int("seed", seed, 0, _SEED_LIMIT),
-        corner_cutting=_bool("corner_cutting", corner_cutting),
-        rewire_factor=_float("rewire_factor", rewire_factor),
+        step=real("step", step),
+        goal_bias=real("goal_bias", goal_bias),
+        max_samples=integer("max_samples", max_samples, 1, _SEED_LIMIT),
+        time_limit_s=real("time_limit_s", time_limit_s),
+        seed=integer("seed", seed, 0, _SEED_LIMIT),
+        corner_cutting=flag("corner_cutting", corner_cutting),
+        rewire_factor=real("rewire_factor", rewire_factor),
     )
     status, path, cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory = raw
     return TreeResult(
-        variant, status, _frozen(path), cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory
+        variant, status, frozen(path), cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory
     )
 
 
@@ -285,21 +254,21 @@ def aco(
         grid,
         start,
         goal,
-        ants=_int("ants", ants, 1, 2**32),
-        iterations=_int("iterations", iterations, 1, 2**32),
-        alpha=_float("alpha", alpha),
-        beta=_float("beta", beta),
-        rho=_float("rho", rho),
-        q=_float("q", q),
+        ants=integer("ants", ants, 1, 2**32),
+        iterations=integer("iterations", iterations, 1, 2**32),
+        alpha=real("alpha", alpha),
+        beta=real("beta", beta),
+        rho=real("rho", rho),
+        q=real("q", q),
         visibility=visibility,
-        max_steps=None if max_steps is None else _int("max_steps", max_steps, 1, 2**63),
-        time_limit_s=_float("time_limit_s", time_limit_s),
-        seed=_int("seed", seed, 0, _SEED_LIMIT),
-        corner_cutting=_bool("corner_cutting", corner_cutting),
+        max_steps=None if max_steps is None else integer("max_steps", max_steps, 1, 2**63),
+        time_limit_s=real("time_limit_s", time_limit_s),
+        seed=integer("seed", seed, 0, _SEED_LIMIT),
+        corner_cutting=flag("corner_cutting", corner_cutting),
     )
     status, path, cost, (its, best_it, walks, arrivals, steps), (examined, feasible, accepted), elapsed, seed_used, memory = raw
     return ColonyResult(
-        status, _frozen(path), cost, its, best_it, walks, arrivals, steps, examined, feasible, accepted, elapsed, seed_used, memory
+        status, frozen(path), cost, its, best_it, walks, arrivals, steps, examined, feasible, accepted, elapsed, seed_used, memory
     )
 
 
@@ -358,14 +327,14 @@ def bezier(
     raw = _core.bezier(
         grid,
         np.ascontiguousarray(arr),
-        degree=_int("degree", degree, 0),
-        spacing=_float("spacing", spacing),
-        corner_cutting=_bool("corner_cutting", corner_cutting),
-        max_rounds=_int("max_rounds", max_rounds, 0),
+        degree=integer("degree", degree, 0),
+        spacing=real("spacing", spacing),
+        corner_cutting=flag("corner_cutting", corner_cutting),
+        max_rounds=integer("max_rounds", max_rounds, 0),
     )
     status, points, joints, controls, durations, rounds, inserted, clear, length = raw
     return BezierResult(
-        status, _frozen(points), _frozen(joints), _frozen(controls), _frozen(durations), rounds, inserted, clear, length
+        status, frozen(points), frozen(joints), frozen(controls), frozen(durations), rounds, inserted, clear, length
     )
 
 
@@ -452,7 +421,7 @@ def plan_3d(
     ``prune_floyd`` and smooths it with :func:`bezier` (``degree``, ``spacing``). ``seed`` is
     passed to RRT and ACO. Works on 2D and 3D grids."""
     g = _grid(grid)
-    prune, smooth = _bool("prune", prune), _bool("smooth", smooth)
+    prune, smooth = flag("prune", prune), flag("smooth", smooth)
     corner_cutting = bool(options.get("corner_cutting", False))
     result, raw, accepted, examined, work, memory, used_seed = _run_planner(g, start, goal, method, seed, options)
     clock = time.perf_counter()
@@ -466,10 +435,10 @@ def plan_3d(
     return Plan3D(
         method=method,
         status=result.status,
-        raw_path=_frozen(raw),
+        raw_path=frozen(raw),
         raw_length=path_length(raw) if found else math.nan,
-        waypoints=_frozen(np.asarray(waypoints)),
-        path=_frozen(np.asarray(path)),
+        waypoints=frozen(np.asarray(waypoints)),
+        path=frozen(np.asarray(path)),
         length=path_length(path) if found else math.nan,
         turning_angle_deg=turning_angle(path) if found else math.nan,
         smoothing=smoothing,
@@ -537,7 +506,7 @@ def mission_3d(
     passes through every mission waypoint, with a continuous tangent there too. A leg that fails
     makes the mission's status that leg's status and leaves ``path`` empty. Works in 2D too."""
     g = _grid(grid)
-    seed = _int("seed", seed, 0, _SEED_LIMIT)
+    seed = integer("seed", seed, 0, _SEED_LIMIT)
     points = [tuple(p) for p in waypoints]
     if len(points) < 2:
         raise ValueError(f"waypoints: a mission needs at least 2 points (start and destination), got {len(points)}")
@@ -562,8 +531,8 @@ def mission_3d(
         method=method,
         status=status,
         legs=tuple(legs),
-        waypoints=_frozen(np.asarray(stitched, dtype=np.float64)),
-        path=_frozen(np.asarray(path, dtype=np.float64)),
+        waypoints=frozen(np.asarray(stitched, dtype=np.float64)),
+        path=frozen(np.asarray(path, dtype=np.float64)),
         length=length,
         turning_angle_deg=turning,
         smoothing=smoothing,

@@ -1,12 +1,13 @@
 """Grid search: A* on an occupancy grid, one query or many in parallel."""
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence
+from collections.abc import Sequence
+from typing import Any, Optional
 
 from . import _core
 from .result import PlanResult
 
-__all__ = ["astar", "astar_many", "line_of_sight", "HEURISTICS"]
+__all__ = ["HEURISTICS", "astar", "astar_many", "line_of_sight"]
 
 
 def _check_weight(weight: object) -> None:

@@ -13,14 +13,13 @@ inflated grid (plan on it), otherwise its colliding segments are kept as they ar
 """
 from __future__ import annotations
 
-import math
-import operator
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from . import _core
+from ._args import flag, integer, real
 
 __all__ = ["SmoothResult", "bspline", "prune_floyd"]
 
@@ -74,8 +73,8 @@ def prune_floyd(
     return _core.prune_floyd(
         grid,
         _as_points("path", path),
-        corner_cutting=_as_bool("corner_cutting", corner_cutting),
-        clearance=_as_float("clearance", clearance),
+        corner_cutting=flag("corner_cutting", corner_cutting),
+        clearance=real("clearance", clearance),
     )
 
 
@@ -113,8 +112,8 @@ def bspline(
         grid,
         _as_points("waypoints", waypoints),
         samples_per_segment=_as_int("samples_per_segment", samples_per_segment),
-        corner_cutting=_as_bool("corner_cutting", corner_cutting),
-        clearance=_as_float("clearance", clearance),
+        corner_cutting=flag("corner_cutting", corner_cutting),
+        clearance=real("clearance", clearance),
         max_repairs=_as_int("max_repairs", max_repairs),
     )
     points, control, collision_free, repairs, fallback, length, max_curvature = raw
@@ -134,27 +133,6 @@ def _as_points(what: str, value: Any) -> np.ndarray:
 
 
 def _as_int(what: str, value: Any) -> int:
-    if isinstance(value, bool):
-        raise TypeError(f"{what}: expected an integer, got bool")
-    try:
-        n = operator.index(value)
-    except TypeError:
-        raise TypeError(f"{what}: expected an integer, got {type(value).__name__}") from None
     # Beyond any meaningful count; clamped so the core sees a representable (and rejected or
     # effectively unlimited) value instead of an OverflowError.
-    return max(-(2**62), min(n, 2**62))
-
-
-def _as_float(what: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{what}: expected a real number, got {type(value).__name__}")
-    try:
-        return float(value)
-    except OverflowError:
-        return math.inf if value > 0 else -math.inf
-
-
-def _as_bool(what: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{what}: expected True or False, got {type(value).__name__}")
-    return bool(value)
+    return max(-(2**62), min(integer(what, value), 2**62))
