@@ -113,8 +113,25 @@ def astar_return_counts(result: PlanResult, ndim: int) -> tuple[int, int]:
 # --- RRT ------------------------------------------------------------------------------------
 
 
+class _Outcome:
+    """What every planner result answers: whether it found a path, and its search return rate
+    (accepted / examined candidate points, docs/interpretation.md)."""
+
+    status: str
+    accepted: int
+    examined: int
+
+    @property
+    def found(self) -> bool:
+        return self.status == "found"
+
+    @property
+    def search_return_rate(self) -> float:
+        return _rate(self.accepted, self.examined)
+
+
 @dataclass(frozen=True)
-class TreeResult:
+class TreeResult(_Outcome):
     """Outcome of :func:`rrt`: ``path`` (N, d) float64 from start to goal (empty unless found),
     ``cost`` its length, the samples drawn, the tree's size, the return-rate counters (every
     collision-free candidate joins the tree, so the collision-only reading of the rate is the
@@ -131,14 +148,6 @@ class TreeResult:
     elapsed_s: float
     seed: int
     memory_bytes: int = field(repr=False)
-
-    @property
-    def found(self) -> bool:
-        return self.status == "found"
-
-    @property
-    def search_return_rate(self) -> float:
-        return _rate(self.accepted, self.examined)
 
 
 def rrt(
@@ -189,7 +198,7 @@ def rrt(
 
 
 @dataclass(frozen=True)
-class ColonyResult:
+class ColonyResult(_Outcome):
     """Outcome of :func:`aco`: the best ant's ``path`` (N, d) int64 cells (empty unless an ant
     arrived), its ``cost`` (sum of step costs), iterations run and the one that found the path,
     ant walks started and arrived, ant steps, the return-rate counters, time measured in Rust,
@@ -209,14 +218,6 @@ class ColonyResult:
     elapsed_s: float
     seed: int
     memory_bytes: int = field(repr=False)
-
-    @property
-    def found(self) -> bool:
-        return self.status == "found"
-
-    @property
-    def search_return_rate(self) -> float:
-        return _rate(self.accepted, self.examined)
 
     @property
     def collision_free_rate(self) -> float:
@@ -344,7 +345,7 @@ PlannerResult = Union[PlanResult, TreeResult, ColonyResult]
 
 
 @dataclass(frozen=True)
-class Plan3D:
+class Plan3D(_Outcome):
     """One planner run through the shared pipeline: plan, prune, smooth.
 
     ``raw_path`` is the planner's path as float64 (N, d); ``waypoints`` its Floyd-pruned form;
@@ -371,14 +372,6 @@ class Plan3D:
     work: int
     memory_bytes: int = field(repr=False)
     planner: PlannerResult = field(repr=False)
-
-    @property
-    def found(self) -> bool:
-        return self.status == "found"
-
-    @property
-    def search_return_rate(self) -> float:
-        return _rate(self.accepted, self.examined)
 
 
 def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options: dict) -> tuple:
@@ -454,7 +447,7 @@ def plan_3d(
 
 
 @dataclass(frozen=True)
-class MissionResult:
+class MissionResult(_Outcome):
     """A multi-waypoint mission: one :class:`Plan3D` per leg (planned and pruned, not smoothed),
     the stitched ``waypoints`` and the final ``path`` (the whole route smoothed once, passing
     through every mission waypoint). ``status`` is "found" when every leg was; ``length`` and
@@ -476,16 +469,8 @@ class MissionResult:
     seed: int | None
 
     @property
-    def found(self) -> bool:
-        return self.status == "found"
-
-    @property
     def raw_length(self) -> float:
         return float(sum(leg.raw_length for leg in self.legs))
-
-    @property
-    def search_return_rate(self) -> float:
-        return _rate(self.accepted, self.examined)
 
 
 def mission_3d(
