@@ -449,7 +449,7 @@ def test_statistics_on_a_tiny_sweep():
 
 
 def test_ablation_on_a_tiny_sweep_matches_the_statistics_baseline():
-    options = dict(sizes=(20,), densities=(0.25,), maps_per_cell=3, seed=3, progress=False, repeats=1)
+    options = {"sizes": (20,), "densities": (0.25,), "maps_per_cell": 3, "seed": 3, "progress": False, "repeats": 1}
     with ThreadPoolExecutor(2) as pool:
         table = experiments.ablation(executor=pool, **options)
         stats = experiments.statistics(executor=pool, **options)
@@ -474,11 +474,11 @@ def test_statistics_in_a_process_pool_with_a_progress_bar(capfd):
 @pytest.mark.parametrize(
     "options, message",
     [
-        (dict(sizes=()), "sizes"),
-        (dict(densities=(0.9,)), "densities"),
-        (dict(maps_per_cell=0), "maps_per_cell"),
-        (dict(seed=-2), "seed"),
-        (dict(repeats=0), "repeats"),
+        ({"sizes": ()}, "sizes"),
+        ({"densities": (0.9,)}, "densities"),
+        ({"maps_per_cell": 0}, "maps_per_cell"),
+        ({"seed": -2}, "seed"),
+        ({"repeats": 0}, "repeats"),
     ],
 )
 def test_sweep_errors_name_the_argument(options, message):

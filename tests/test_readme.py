@@ -9,7 +9,7 @@ README = (ROOT / "README.md").read_text()
 def test_quick_start_executes():
     blocks = re.findall(r"```python\n(.*?)```", README, flags=re.DOTALL)
     assert blocks, "README has no python block"
-    exec(compile(blocks[0], "README.md", "exec"), {})
+    exec(compile(blocks[0], "README.md", "exec"), {})  # noqa: S102 -- running the README is the test
 
 
 def test_ci_runs_the_readme_test_command():

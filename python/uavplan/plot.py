@@ -77,7 +77,7 @@ def plot_five_directions(ax: Any, offset: Sequence[int] = (1, 2), *, kept: Optio
             "",
             xy=(dx, dy),
             xytext=(0, 0),
-            arrowprops=dict(arrowstyle="->", lw=2.0 if keep else 1.0, ls="-" if keep else "--", color="tab:green" if keep else "0.6"),
+            arrowprops={"arrowstyle": "->", "lw": 2.0 if keep else 1.0, "ls": "-" if keep else "--", "color": "tab:green" if keep else "0.6"},
         )
         ax.text(1.3 * dx, 1.3 * dy, f"O{number}", ha="center", va="center", color="tab:green" if keep else "0.5", fontsize=9)
     norm = math.hypot(*offset)
@@ -85,7 +85,7 @@ def plot_five_directions(ax: Any, offset: Sequence[int] = (1, 2), *, kept: Optio
         "",
         xy=(1.75 * offset[0] / norm, 1.75 * offset[1] / norm),
         xytext=(0, 0),
-        arrowprops=dict(arrowstyle="-|>", lw=1.5, color="tab:red"),
+        arrowprops={"arrowstyle": "-|>", "lw": 1.5, "color": "tab:red"},
     )
     ax.plot(0, 0, "o", color="black")
     high = (low + 45.0) % 360.0
