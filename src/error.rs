@@ -18,3 +18,12 @@ pub type Result<T> = std::result::Result<T, CoreError>;
 macro_rules! invalid {
     ($($arg:tt)*) => { $crate::error::CoreError::InvalidArgument(format!($($arg)*)) };
 }
+
+/// Checks that `value` (named `what`) is a finite number > 0.
+pub(crate) fn positive(what: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid!("{what}: must be a finite number > 0, got {value}"))
+    }
+}

@@ -3,8 +3,10 @@
 //! compiled only with the "python" feature.
 pub mod error;
 pub mod field;
+pub mod fusion;
 pub mod grid;
 pub mod path;
+pub mod rng;
 pub mod sampling;
 pub mod search;
 pub mod smooth;

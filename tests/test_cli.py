@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from uavplan import cli, maps
-from uavplan.planning import astar
+from uavplan.search import astar
 
 MAP = Path(__file__).resolve().parent / "data" / "random-32-32-20.map"
 
@@ -61,5 +61,5 @@ def test_reproduce_writes_tables_and_figures(tmp_path, capsys):
 def test_reproduce_without_matplotlib_says_what_to_install(tmp_path, monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     assert cli.main(["reproduce", "--tables", "1", "--out", str(tmp_path / "r")]) == 2
-    assert "uavplan[plot]" in capsys.readouterr().err
+    assert "uavplan[reproduce]" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()

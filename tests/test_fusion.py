@@ -9,9 +9,11 @@ import pytest
 import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from uavplan import fusion, fusion_experiments
+from uavplan import fusion
+from uavplan.experiments import method2 as fusion_experiments
+from uavplan.experiments.table import Size
 from uavplan.fusion import FusionConfig, MovingObstacle
-from uavplan.paper_maps import paper_2d
+from uavplan.maps.blocks import paper_2d
 
 IMPROVED = FusionConfig()
 TRADITIONAL = FusionConfig(field="traditional")
@@ -165,7 +167,7 @@ def check_flight(grid: np.ndarray, result: fusion.FusionResult) -> None:
     """Independent collision check of a flight: every trajectory segment passes line_of_sight,
     and no obstacle comes closer than its radius (obstacles linear between iteration ends)."""
     dt = result.config.step / result.config.speed
-    traj, times = result.trajectory, result.times
+    traj, times = result.path, result.times
     assert np.all(np.diff(times) >= -1e-12)
     for p, q in zip(traj[:-1], traj[1:]):
         if not np.array_equal(p, q):
@@ -195,31 +197,31 @@ def test_no_collision_on_seeded_scenarios(size: int, kind: str, config: FusionCo
     for r in results:
         assert r.collisions == 0, f"seed {r.seed}"
         assert r.iterations <= config.max_iterations
-        assert r.reached, f"seed {r.seed}: {r.status}"
+        assert r.found, f"seed {r.seed}: {r.status}"
         assert r.min_clearance >= config.obstacle_margin - 1e-9
         assert r.min_clearance_cells > 0
-        assert np.array_equal(r.trajectory[-1], goal)
+        assert np.array_equal(r.path[-1], goal)
         check_flight(grid, r)
 
 
 def test_terminates_within_the_iteration_limit() -> None:
     grid, start, goal = paper_2d(30, "complex")
     short = fusion.run_fusion(grid, start, goal, 3, seed=1, config=FusionConfig(max_iterations=50))
-    assert short.status == "iteration_limit" and short.iterations == 50
+    assert short.status == "budget_exhausted" and short.iterations == 50
     assert short.obstacle_positions.shape == (51, 3, 2)
     walled = np.zeros((10, 10), dtype=bool)
     walled[5, :] = True
     none = fusion.run_fusion(walled, (0, 0), (9, 9))
-    assert none.status == "no_path" and none.iterations == 0 and len(none.trajectory) == 0
+    assert none.status == "no_path" and none.iterations == 0 and len(none.path) == 0
     here = fusion.run_fusion(walled, (0, 0), (0, 0))
-    assert here.reached and here.iterations == 0
+    assert here.found and here.iterations == 0
 
 
 def test_static_flight_follows_the_optimised_path() -> None:
     grid, start, goal = paper_2d(40, "simple")
     r = fusion.run_fusion(grid, start, goal)
-    assert r.reached and r.apf_activations == 0 and r.collisions == 0
-    assert r.path_length == pytest.approx(r.plan.length, rel=1e-12)
+    assert r.found and r.apf_activations == 0 and r.collisions == 0
+    assert r.length == pytest.approx(r.plan.length, rel=1e-12)
     assert r.iterations == math.ceil(r.plan.length / 0.2 - 1e-9)
     assert r.time_to_goal == pytest.approx(r.iterations * 0.2)
     assert r.plan.expanded > 0 and r.plan.grid_path.dtype == np.int64
@@ -231,7 +233,7 @@ def test_same_seed_same_trajectory() -> None:
     b = fusion.run_fusion(grid, start, goal, 3, seed=5)
     c = fusion.run_fusion(grid, start, goal, 3, seed=6)
     assert a.seed == 5 and a.obstacles == b.obstacles
-    assert np.array_equal(a.trajectory, b.trajectory) and np.array_equal(a.times, b.times)
+    assert np.array_equal(a.path, b.path) and np.array_equal(a.times, b.times)
     assert a.obstacles != c.obstacles
 
 
@@ -240,7 +242,7 @@ def test_head_on_obstacle_switches_on_the_field() -> None:
     obstacle = MovingObstacle.bounce((15.0, 4.0), (-0.4, 0.0), 0.8)
     for config in (IMPROVED, TRADITIONAL):
         r = fusion.run_fusion(grid, (0, 4), (19, 4), [obstacle], config=config)
-        assert r.reached and r.apf_activations >= 1 and r.apf_iterations > 0 and r.collisions == 0
+        assert r.found and r.apf_activations >= 1 and r.apf_iterations > 0 and r.collisions == 0
         check_flight(grid, r)
 
 
@@ -264,7 +266,7 @@ def test_releases_the_interpreter() -> None:
     with ThreadPoolExecutor(4) as pool:
         results = list(pool.map(lambda s: fusion.run_fusion(grid, start, goal, 3, seed=s), range(8)))
     again = [fusion.run_fusion(grid, start, goal, 3, seed=s) for s in range(8)]
-    assert all(np.array_equal(a.trajectory, b.trajectory) for a, b in zip(results, again))
+    assert all(np.array_equal(a.path, b.path) for a, b in zip(results, again))
 
 
 # --- configuration ------------------------------------------------------------------------
@@ -349,12 +351,12 @@ def test_tables_4_and_5() -> None:
 @pytest.mark.parametrize("table", [fusion_experiments.table6, fusion_experiments.table7])
 def test_tables_6_and_7(table) -> None:
     t = table(obstacle_scenarios=2)
-    assert len(t.rows) == 4 * 4
+    assert len(t.rows) == 4 * 3
     algorithms = t.column("Algorithm")
     assert algorithms[:2] == ("Improved A* (method 1)", "Fusion")
     paper = fusion_experiments.PAPER_TABLE6 if table is fusion_experiments.table6 else fusion_experiments.PAPER_TABLE7
     assert t.column("Length (paper)")[1] == paper[0][2][0] and t.column("Iterations (paper)")[0] == paper[0][1][1]
-    assert all(isinstance(v, float) and v > 0 for v in t.column("Length (ours)")[::4])
+    assert all(isinstance(v, float) and v > 0 for v in t.column("Length (ours)")[::3])
 
 
 def test_claims_statistics_and_field_comparison() -> None:
@@ -362,15 +364,7 @@ def test_claims_statistics_and_field_comparison() -> None:
     assert claims.column("Paper: best change %")[:2] == (-8.67, -60.49)
     assert all(isinstance(h, bool) for h in claims.column("Holds"))
     stats = fusion_experiments.statistics(scenarios=2, sizes=(20,), kinds=("complex",))
-    assert stats.column("Map size") == ("20×20", "all") and stats.column("Collisions") == (0, 0)
+    assert stats.column("Map size") == (Size(20, 20), "all") and stats.column("Collisions") == (0, 0)
     apf = fusion_experiments.apf_comparison(scenarios=2, sizes=(20,), kinds=("simple",))
     assert len(apf.rows) == len(fusion_experiments.FIELD_VARIANTS)
     assert apf.column("Collisions") == (0, 0, 0)
-
-
-def test_reproduce_tables(tmp_path) -> None:
-    text = fusion_experiments.reproduce_tables([4, "5"], out=tmp_path, progress=False)
-    assert "Table 4" in text and "Table 5" in text
-    assert (tmp_path / "table4.csv").is_file() and (tmp_path / "table5.csv").is_file()
-    with pytest.raises(ValueError, match="^tables"):
-        fusion_experiments.reproduce_tables(["8"])

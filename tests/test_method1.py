@@ -15,7 +15,9 @@ import numpy as np
 import pytest
 import uavplan
 from pathcheck import assert_valid_grid_path, reference_cost
-from uavplan import _core, experiments, line_of_sight
+from uavplan import _core, line_of_sight
+from uavplan.experiments import method1 as experiments
+from uavplan.experiments.table import Size
 from uavplan.methods import (
     PAPER_DIRECTIONS,
     Improvements,
@@ -26,7 +28,7 @@ from uavplan.methods import (
     traditional_2d,
 )
 from uavplan.metrics import path_length, turning_angle
-from uavplan.paper_maps import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
+from uavplan.maps.blocks import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
 from uavplan.result import PlanResult
 
 PAPER_MAPS = [(size, kind) for kind in PAPER_KINDS for size in PAPER_SIZES]
@@ -266,7 +268,7 @@ def test_pipeline_on_paper_map(size, kind):
     assert list(traditional.metrics) == ["raw"] and traditional.pruned is None and traditional.smooth is None
     assert traditional.search.cost == pytest.approx(reference_cost(grid, start, goal))
     assert traditional.final.turning_angle_deg % 45 == pytest.approx(0, abs=1e-9)
-    np.testing.assert_array_equal(traditional.trajectory, traditional.raw)
+    np.testing.assert_array_equal(traditional.path, traditional.raw)
     # Improved: pruned waypoints keep the ends, never lengthen, never collide; the B-spline is
     # collision-free and is the trajectory.
     assert list(improved.metrics) == ["raw", "pruned", "smooth"]
@@ -278,7 +280,7 @@ def test_pipeline_on_paper_map(size, kind):
     assert smooth.collision_free
     _assert_collision_free(grid, smooth.points)
     np.testing.assert_allclose(smooth.points[[0, -1]], np.array([start, goal], dtype=float), atol=1e-9)
-    np.testing.assert_array_equal(improved.trajectory, smooth.points)
+    np.testing.assert_array_equal(improved.path, smooth.points)
     stages = improved.metrics
     assert stages["pruned"].length == pytest.approx(path_length(pruned))
     assert stages["smooth"].length == pytest.approx(path_length(smooth.points))
@@ -302,7 +304,7 @@ def test_stage_switches():
     assert unpruned.pruned is None and list(unpruned.metrics) == ["raw", "smooth"]
     unsmoothed = improved_2d(grid, start, goal, smooth=False)
     assert unsmoothed.smooth is None
-    np.testing.assert_array_equal(unsmoothed.trajectory, unsmoothed.pruned)
+    np.testing.assert_array_equal(unsmoothed.path, unsmoothed.pruned)
     with pytest.raises(ValueError, match="strict"):
         improved_2d(grid, start, goal, five_direction=False, strict=True)
     with pytest.raises(ValueError, match="grid"):
@@ -322,7 +324,7 @@ def test_u_trap_fallback():
     grid, start, goal = _u_trap()
     strict = improved_2d(grid, start, goal, strict=True)
     assert strict.status == "no_path" and not strict.found and not strict.fallback_used
-    assert strict.trajectory.shape == (0, 2) and strict.pruned is None and strict.smooth is None
+    assert strict.path.shape == (0, 2) and strict.pruned is None and strict.smooth is None
     assert math.isnan(strict.final.length)
     lenient = improved_2d(grid, start, goal)
     assert lenient.found and lenient.fallback_used and lenient.final.fallback_used
@@ -330,7 +332,7 @@ def test_u_trap_fallback():
     full = improved_2d(grid, start, goal, five_direction=False)
     assert lenient.search.expanded == strict.search.expanded + full.search.expanded
     np.testing.assert_array_equal(lenient.raw, full.raw)
-    _assert_collision_free(grid, lenient.trajectory)
+    _assert_collision_free(grid, lenient.path)
 
 
 # --- The maps ---------------------------------------------------------------------------------
@@ -349,7 +351,7 @@ def test_paper_maps_are_fixed_reachable_and_obstructed(size, kind):
 
 
 def test_paper_maps_in_a_fresh_interpreter_are_the_same():
-    code = "from uavplan.paper_maps import paper_2d; print(paper_2d(40, 'complex')[0].tobytes().hex())"
+    code = "from uavplan.maps import paper_2d; print(paper_2d(40, 'complex')[0].tobytes().hex())"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == paper_2d(40, "complex")[0].tobytes().hex()
 
@@ -389,23 +391,33 @@ def test_map_errors_name_the_argument(call, message):
 
 @pytest.mark.parametrize("number", [2, 3])
 def test_tables_2_and_3_beside_the_papers(number):
-    table = experiments.table2(repeats=1) if number == 2 else experiments.table3(repeats=1)
     paper = experiments.PAPER_TABLE2 if number == 2 else experiments.PAPER_TABLE3
-    assert len(table.rows) == 12
-    assert table.column("Algorithm")[:3] == ("Traditional", "Improved", "Improved vs traditional %")
-    assert table.column("Length (paper)")[:2] == (paper[0][1][1], paper[0][2][1])
     kind = "simple" if number == 2 else "complex"
+    output = experiments._comparison(number, kind, paper, 1)
+    (stem, table), (change_stem, change) = output.tables
+    assert (stem, change_stem) == (f"table{number}", f"table{number}_change")
+    assert len(table.rows) == 8 and len(change.rows) == 4
+    assert table.column("Algorithm")[:2] == ("Traditional", "Improved")
+    assert table.column("Length (paper)")[:2] == (paper[0][1][1], paper[0][2][1])
+    assert "Time / s Δ vs paper %" not in table.columns  # MATLAB against Rust is not a finding
     for k, (size, _, _) in enumerate(paper):
         grid, start, goal = paper_2d(size, kind)
-        traditional, improved, change = table.rows[3 * k : 3 * k + 3]
+        traditional, improved = table.rows[2 * k : 2 * k + 2]
+        assert traditional[0] == Size(size, size)
         expected = traditional_2d(grid, start, goal).final
-        assert traditional[table.columns.index("Length (ours)")] == expected.length
-        assert traditional[table.columns.index("Expanded (ours)")] == expected.expanded
-        assert improved[table.columns.index("Length (ours)")] == improved_2d(grid, start, goal).final.length
         i = table.columns.index("Length (ours)")
-        assert change[i] == pytest.approx(100 * (improved[i] - traditional[i]) / traditional[i])
+        assert traditional[i] == expected.length
+        assert traditional[table.columns.index("Expanded (ours)")] == expected.expanded
+        assert improved[i] == improved_2d(grid, start, goal).final.length
+        j = change.columns.index("Length change % (ours)")
+        assert change.rows[k][j] == pytest.approx(100 * (improved[i] - traditional[i]) / traditional[i])
+        shorter = next(c for c in output.claims if c.id == f"m1.table{number}.shorter")
+        assert shorter.figures["cases"] == 4
+        assert shorter.figures["true_on"] == sum(
+            r[i] < t[i] for t, r in zip(table.rows[0::2], table.rows[1::2])
+        )
     markdown = table.to_markdown()
-    assert markdown.startswith(f"**Table {number}:") and "best of 1 runs" in markdown
+    assert markdown.startswith(f"**Table {number}:") and "best of 1 run(s)" in markdown
 
 
 def test_best_of_keeps_the_fastest_run():
@@ -429,7 +441,7 @@ def test_statistics_on_a_tiny_sweep():
         assert shares[0::2] == (None,) * 3
         assert all(0.0 <= share <= 1.0 for share in shares[1::2])
     assert table.rows[-1][:2] == ("all", "all")
-    assert "±" in table.rows[0][table.columns.index("Length")]
+    assert "±" in table.to_markdown().splitlines()[4]
     # The deterministic shares, recomputed from the sweep's maps (chosen so that they differ).
     claims = []
     for index in range(3):
@@ -456,8 +468,8 @@ def test_ablation_on_a_tiny_sweep_matches_the_statistics_baseline():
     assert table.column("Configuration") == tuple(label for label, _ in experiments.ABLATION_STEPS)
     length, expanded = table.column("Length"), table.column("Expanded")
     # Same maps: the baseline is the traditional A* of the statistics.
-    assert (length[0], expanded[0]) == (stats.rows[0][5], stats.rows[0][7])
-    assert (length[-1], expanded[-1]) == (stats.rows[1][5], stats.rows[1][7])
+    assert (length[0], expanded[0]) == (stats.column("Length")[0], stats.column("Expanded")[0])
+    assert (length[-1], expanded[-1]) == (stats.column("Length")[1], stats.column("Expanded")[1])
     # Pruning and smoothing do not change the search; pruning never lengthens.
     assert expanded[3] == expanded[4] == expanded[5]
     assert table.column("Δ length %")[4] <= table.column("Δ length %")[3] + 1e-9
@@ -467,8 +479,10 @@ def test_ablation_on_a_tiny_sweep_matches_the_statistics_baseline():
 def test_statistics_in_a_process_pool_with_a_progress_bar(capfd):
     table = experiments.statistics(sizes=(20,), densities=(0.15,), maps_per_cell=2, repeats=1)
     assert table.column("Maps") == (2, 2, 2, 2)
-    err = capfd.readouterr().err
-    assert "statistics: [" in err and "2/2 maps" in err
+    err = capfd.readouterr().err.splitlines()
+    # Not a terminal: one line when the stage starts and one when it ends, no carriage returns.
+    assert err[0] == "method 1 statistics: 2 maps" and err[-1].startswith("method 1 statistics: 2/2 maps done in")
+    assert len(err) == 2 and not any("\r" in line for line in err)
 
 
 @pytest.mark.parametrize(
@@ -484,53 +498,3 @@ def test_statistics_in_a_process_pool_with_a_progress_bar(capfd):
 def test_sweep_errors_name_the_argument(options, message):
     with pytest.raises(ValueError, match=message):
         experiments.statistics(progress=False, **options)
-
-
-def test_reproduce_writes_csvs_and_figures(tmp_path):
-    markdown = experiments.reproduce(["1", 2, "3", "2"], out=tmp_path / "report", progress=False)
-    assert markdown.count("**Table ") == 3
-    out = tmp_path / "report"
-    for stem in ("table1", "table2", "table3"):
-        with (out / f"{stem}.csv").open(newline="") as handle:
-            rows = list(csv.reader(handle))
-        assert len(rows) == (9 if stem == "table1" else 13)
-    for name in ("table1_five_directions.png", "table2_maps_simple.png", "table3_maps_complex.png"):
-        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "matplotlib" not in subprocess.run(
-        [sys.executable, "-c", "import sys, uavplan, uavplan.experiments, uavplan.plot; print(sorted(sys.modules))"],
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout
-
-
-def test_reproduce_rejects_unknown_reports(tmp_path):
-    with pytest.raises(ValueError, match="tables: unknown report '12'"):
-        experiments.reproduce(["1", "12"])
-    with pytest.raises(ValueError, match="tables: unknown method-1 report '4'"):
-        experiments.reproduce_tables(["1", "4"])
-    with pytest.raises(ValueError, match="tables: no report"):
-        experiments.reproduce([])
-    (tmp_path / "file").write_text("")
-    with pytest.raises(ValueError, match="out"):
-        experiments.reproduce(["1"], out=tmp_path / "file")
-
-
-def test_table_formatting_and_csv(tmp_path):
-    table = experiments.Table("T", ("a", "b", "c"), (("x", 1.5, None), ("y|z", 2e-5, True)), ("note",))
-    assert table.to_markdown().splitlines() == [
-        "**T**",
-        "",
-        "| a | b | c |",
-        "| --- | --- | --- |",
-        "| x | 1.500 |  |",
-        "| y\\|z | 2e-05 | yes |",
-        "",
-        "- note",
-    ]
-    path = table.to_csv(tmp_path / "t.csv")
-    assert path.read_text().splitlines() == ["a,b,c", "x,1.5,", "y|z,2e-05,True"]
-    with pytest.raises(ValueError, match="rows"):
-        experiments.Table("T", ("a",), (("x", "y"),))
-    with pytest.raises(KeyError, match="no column"):
-        table.column("d")

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import uavplan
 from pathcheck import assert_valid_grid_path
-from uavplan import planners3d as p3
+from uavplan.methods import terrain_3d as p3
 from uavplan import terrain
-from uavplan import terrain_experiments as te
+from uavplan.experiments import method3 as te
 
 
 @pytest.fixture(scope="module")
@@ -272,8 +272,6 @@ def test_tables_on_a_reduced_configuration():
     assert "Seeds [0, 1]" in " ".join(t8.notes)
     with pytest.raises(ValueError, match="^runs:"):
         te.table10(single)
-    with pytest.raises(ValueError, match="^tables:"):
-        te.reproduce_tables(["12"])
 
 
 def test_movingai_report_on_the_simple_map(movingai):

@@ -1,26 +1,31 @@
 """uavplan: UAV path planning on NumPy occupancy grids, with a Rust core.
 
 Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N, d)`` arrays in
-cell units. Plotting lives in :mod:`uavplan.plot` and is imported only when asked for.
+cell units. The tree follows the paper: :mod:`uavplan.methods` holds its three methods,
+:mod:`uavplan.maps` the maps (benchmark readers, the 2D block maps, the 3D terrain),
+:mod:`uavplan.experiments` its tables, and :mod:`uavplan.plot` the figures (imported only when
+asked for: matplotlib is an extra).
+
+``uavplan.fusion`` and ``uavplan.terrain`` are the same modules as
+:mod:`uavplan.methods.fusion` and :mod:`uavplan.maps.terrain`, under their short names.
 """
-from . import (
-    experiments,
-    fusion,
-    maps,
-    methods,
-    metrics,
-    planners3d,
-    postprocess,
-    terrain,
-)
+import sys as _sys
+
+from . import experiments, maps, methods, metrics, postprocess, search
 from ._core import OccupancyGrid
-from .planning import HEURISTICS, astar, astar_many, line_of_sight
-from .result import PlanResult
+from .maps import terrain
+from .methods import fusion
+from .result import PlanResult, Status
+from .search import HEURISTICS, astar, astar_many, line_of_sight
+
+_sys.modules[__name__ + ".fusion"] = fusion
+_sys.modules[__name__ + ".terrain"] = terrain
 
 __all__ = [
     "HEURISTICS",
     "OccupancyGrid",
     "PlanResult",
+    "Status",
     "astar",
     "astar_many",
     "experiments",
@@ -29,8 +34,8 @@ __all__ = [
     "maps",
     "methods",
     "metrics",
-    "planners3d",
     "postprocess",
+    "search",
     "terrain",
 ]
 __version__ = "0.1.0"

@@ -1,10 +1,11 @@
-"""Argument coercion shared by the Python front ends: clear TypeErrors naming the argument."""
+"""The one argument coercion of the Python front ends: grids, points and numbers, with clear
+TypeErrors and ValueErrors naming the argument and what is accepted."""
 from __future__ import annotations
 
 import math
 import numbers
 import operator
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
@@ -44,3 +45,26 @@ def frozen(array: np.ndarray) -> np.ndarray:
     """``array`` made read-only (results are frozen)."""
     array.flags.writeable = False
     return array
+
+
+def occupancy(grid: Any, ndim: Optional[int] = None, who: str = "this planner"):
+    """``grid`` as an :class:`uavplan.OccupancyGrid` (arrays converted once; nonzero = blocked),
+    optionally required to have ``ndim`` dimensions: ``who`` names the planner in the error."""
+    from ._core import OccupancyGrid
+
+    occupancy = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
+    if ndim is not None and occupancy.ndim != ndim:
+        axes = "[x, y]" if ndim == 2 else "[x, y, z]"
+        raise ValueError(f"grid: {who} plans on {ndim}D grids {axes}, got a grid of shape {occupancy.shape}")
+    return occupancy
+
+
+def points(what: str, value: Any) -> np.ndarray:
+    """``value`` as a C-contiguous (N, 2) or (N, 3) float64 array of points."""
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{what}: expected an (N, 2) or (N, 3) array of numbers ({e})") from None
+    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
+        raise ValueError(f"{what}: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
+    return np.ascontiguousarray(arr)

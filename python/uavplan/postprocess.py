@@ -20,6 +20,7 @@ import numpy as np
 
 from . import _core
 from ._args import flag, integer, real
+from ._args import points as as_points
 
 __all__ = ["SmoothResult", "bspline", "prune_floyd"]
 
@@ -72,7 +73,7 @@ def prune_floyd(
     """
     return _core.prune_floyd(
         grid,
-        _as_points("path", path),
+        as_points("path", path),
         corner_cutting=flag("corner_cutting", corner_cutting),
         clearance=real("clearance", clearance),
     )
@@ -110,7 +111,7 @@ def bspline(
     """
     raw = _core.bspline(
         grid,
-        _as_points("waypoints", waypoints),
+        as_points("waypoints", waypoints),
         samples_per_segment=_as_int("samples_per_segment", samples_per_segment),
         corner_cutting=flag("corner_cutting", corner_cutting),
         clearance=real("clearance", clearance),
@@ -120,16 +121,6 @@ def bspline(
     points.flags.writeable = False
     control.flags.writeable = False
     return SmoothResult(points, control, collision_free, repairs, fallback, length, max_curvature)
-
-
-def _as_points(what: str, value: Any) -> np.ndarray:
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise TypeError(f"{what}: expected an (N, 2) or (N, 3) array of numbers ({e})") from None
-    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
-        raise ValueError(f"{what}: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
-    return np.ascontiguousarray(arr)
 
 
 def _as_int(what: str, value: Any) -> int:

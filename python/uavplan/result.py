@@ -1,45 +1,86 @@
-"""The result every planner returns."""
+"""The one result vocabulary of uavplan's planners.
+
+Every planner returns a frozen :class:`Result` subclass: A* a :class:`PlanResult`, method 1 a
+:class:`uavplan.methods.MethodResult`, the fusion a :class:`uavplan.methods.FusionResult`, the 3D
+planners :class:`uavplan.methods.terrain_3d.TreeResult` (RRT),
+:class:`~uavplan.methods.terrain_3d.ColonyResult` (ACO), :class:`~uavplan.methods.Plan3D` and
+:class:`~uavplan.methods.MissionResult`. They share the fields of :class:`Result` and one
+status vocabulary, :data:`Status`.
+"""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
-__all__ = ["PlanResult", "Status"]
+__all__ = ["STATUSES", "PlanResult", "Result", "Status"]
 
 Status = Literal["found", "no_path", "budget_exhausted"]
+"""``"found"``: a path from start to goal; ``"no_path"``: the goal is unreachable (the search
+ended without one); ``"budget_exhausted"``: the work budget (expansions, samples, iterations, or a
+time limit where one was asked for) ran out first."""
+STATUSES: tuple[str, ...] = get_args(Status)
 
 
 @dataclass(frozen=True)
-class PlanResult:
+class Result:
+    """What every planner's result holds: ``status`` (:data:`Status`), ``path`` (the returned
+    path, (N, d) in cell units, (0, d) when nothing was found), its ``length`` and total
+    ``turning_angle_deg`` (the paper's metrics; NaN when nothing was found) and ``elapsed_s``
+    (the planner's own time). Subclasses add their own fields, and ``seed`` where the planner is
+    randomised."""
+
+    status: Status
+    path: np.ndarray = field(repr=False)
+    length: float
+    turning_angle_deg: float
+    elapsed_s: float
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"status: expected one of {', '.join(STATUSES)}, got {self.status!r}")
+
+    @property
+    def found(self) -> bool:
+        """Whether a path from start to goal was found (``status == "found"``)."""
+        return self.status == "found"
+
+
+@dataclass(frozen=True)
+class PlanResult(Result):
     """Outcome of one grid search.
 
     ``path`` holds the cells from start to goal inclusive as an ``(N, d)`` int64 array, or an
     ``(0, d)`` array when nothing was found; ``cost`` is the sum of step costs (1, sqrt 2,
     sqrt 3) and ``inf`` when nothing was found. ``expanded`` counts closed nodes and
     ``generated`` pushed ones; ``elapsed_s`` is measured inside Rust. ``length`` and
-    ``turning_angle_deg`` are the paper's path metrics of ``path``. ``fallback_used`` tells that
-    the five-direction search failed and the full neighbourhood found the result.
+    ``turning_angle_deg`` are the paper's path metrics of ``path`` (NaN when nothing was found).
+    ``fallback_used`` tells that the five-direction search failed and the full neighbourhood
+    found the result.
     """
 
-    status: Status
-    path: np.ndarray = field(repr=False)
     cost: float
     expanded: int
     generated: int
-    elapsed_s: float
-    length: float
-    turning_angle_deg: float
     fallback_used: bool = False
     memory_bytes: int = field(default=0, repr=False)
 
-    @property
-    def found(self) -> bool:
-        return self.status == "found"
-
     @classmethod
     def _from_core(cls, raw: tuple) -> PlanResult:
-        path = raw[1]
+        status, path, cost, expanded, generated, elapsed_s, length, turning, fallback_used, memory_bytes = raw
         path.flags.writeable = False
-        return cls(*raw)
+        found = status == "found"
+        return cls(
+            status=status,
+            path=path,
+            length=length if found else math.nan,
+            turning_angle_deg=turning if found else math.nan,
+            elapsed_s=elapsed_s,
+            cost=cost,
+            expanded=expanded,
+            generated=generated,
+            fallback_used=fallback_used,
+            memory_bytes=memory_bytes,
+        )

@@ -153,14 +153,7 @@ fn touches(pa: &Vector3<f64>, d: &Vector3<f64>, c: [i64; 3], closed: bool, plana
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn grid2(n: usize, blocked: &[[usize; 2]]) -> OccupancyGrid {
-        let mut flags = vec![false; n * n];
-        for b in blocked {
-            flags[b[0] * n + b[1]] = true;
-        }
-        OccupancyGrid::from_blocked(&[n, n], flags).unwrap()
-    }
+    use crate::grid::test_grids::grid2;
 
     #[test]
     fn diagonal_grazing_a_corner_depends_on_the_rule() {

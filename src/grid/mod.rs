@@ -3,8 +3,12 @@
 pub mod distance;
 pub mod line_of_sight;
 pub mod obstacle_count;
+mod obstacle_distance;
 mod occupancy;
 pub mod terrain;
+#[cfg(test)]
+pub(crate) mod test_grids;
 
 pub use line_of_sight::line_of_sight;
+pub use obstacle_distance::{ObstacleDistance, Point};
 pub use occupancy::OccupancyGrid;

@@ -10,7 +10,7 @@
 use super::OccupancyGrid;
 use crate::error::Result;
 use crate::invalid;
-use crate::sampling::Rng;
+use crate::rng::Rng;
 
 /// Side of the paper's cube, the frame in which maps and query points are defined.
 pub const PAPER_SIZE: usize = 500;

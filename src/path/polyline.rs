@@ -19,10 +19,9 @@
 //! clearance min(c, clearance) is nowhere below the input's: wherever the input keeps c, so does
 //! the output; where the input comes closer, stage 2 pushes nodes outward when a position
 //! within reach keeps the other rules.
-use crate::error::Result;
-use crate::field::potential::{positive, ObstacleDistance, Point};
+use crate::error::{positive, Result};
 use crate::grid::line_of_sight::line_of_sight;
-use crate::grid::OccupancyGrid;
+use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
 use crate::invalid;
 use crate::path::prune_floyd::checked_path;
 
@@ -30,6 +29,9 @@ use crate::path::prune_floyd::checked_path;
 const EPS: f64 = 1e-9;
 /// Relative tolerance of the straight-run test (|u x v| <= TOL |u| |v|).
 const STRAIGHT_TOL: f64 = 1e-12;
+/// Most samples stage 2 may take along the path (length / sample_interval) or along one push
+/// (clearance / sample_interval + 1).
+pub const MAX_SAMPLES: f64 = 1e7;
 
 /// Parameters of the three stages (cells). The paper gives none of them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +39,8 @@ pub struct PolylineOptions {
     /// Stage 1 and 3: a node closer than this to the last kept node is dropped when the
     /// shortcut past it is admissible.
     pub safety_distance: f64,
-    /// Stage 2: spacing of the samples along each segment.
+    /// Stage 2: spacing of the samples along each segment and of the pushes; a path may take
+    /// at most [`MAX_SAMPLES`] of them (see [`PolylineOptions::check_samples`]).
     pub sample_interval: f64,
     /// Target clearance c from blocked cells.
     pub clearance: f64,
@@ -69,6 +72,25 @@ impl PolylineOptions {
             ));
         }
         Ok(())
+    }
+
+    /// Checks that stage 2 on a path of `length` cells takes at most [`MAX_SAMPLES`] samples
+    /// along it and per push (none when the target clearance is 0: stage 2 then does nothing).
+    pub fn check_samples(&self, length: f64) -> Result<()> {
+        let (r, c) = (self.sample_interval, self.clearance);
+        if c == 0.0 {
+            return Ok(());
+        }
+        let implied = (length / r).max(c / r + 1.0);
+        if implied <= MAX_SAMPLES {
+            return Ok(());
+        }
+        let least = (length / MAX_SAMPLES).max(c / (MAX_SAMPLES - 1.0));
+        Err(invalid!(
+            "sample_interval: {r} cells on a {length:.3}-cell path with clearance {c} implies \
+             {implied:.0} stage-2 samples, above the limit of {MAX_SAMPLES}; accepted: at least \
+             {least:.3e} cells"
+        ))
     }
 }
 
@@ -118,12 +140,13 @@ pub fn polyline_optimise(
             ));
         }
     }
+    let budget = length(&pts);
+    options.check_samples(budget)?;
     let stages = Stages {
         grid,
         field: &field,
         options,
     };
-    let budget = length(&pts);
     let first = stages.simplify(pts);
     let second = stages.repair(first.clone(), budget);
     let mut third = second.clone();
@@ -431,6 +454,42 @@ mod tests {
         let one = [[1.0, 1.0, 0.0]];
         let out = polyline_optimise(&g, &one, &PolylineOptions::default()).unwrap();
         assert_eq!(out.third, one.to_vec());
+    }
+
+    #[test]
+    fn a_tiny_sample_interval_is_an_error_naming_it() {
+        let g = OccupancyGrid::empty(&[20, 20]).unwrap();
+        let path = [[0.0, 0.0, 0.0], [19.0, 0.0, 0.0], [19.0, 19.0, 0.0]];
+        let tiny = PolylineOptions {
+            sample_interval: 1e-6,
+            ..PolylineOptions::default()
+        };
+        let e = polyline_optimise(&g, &path, &tiny).unwrap_err().to_string();
+        assert!(
+            e.starts_with("sample_interval: 0.000001 cells on a 38.000-cell path")
+                && e.contains("38000000 stage-2 samples")
+                && e.contains("limit of 10000000")
+                && e.contains("at least 3.800e-6 cells"),
+            "{e}"
+        );
+        // The push count alone: a large clearance over a short path.
+        let push = PolylineOptions {
+            sample_interval: 1e-6,
+            clearance: 100.0,
+            ..PolylineOptions::default()
+        };
+        assert!(push.check_samples(1.0).is_err());
+        // At the limit, and with no clearance target (stage 2 samples nothing), it is accepted.
+        let edge = PolylineOptions {
+            sample_interval: 38.0 / MAX_SAMPLES,
+            ..PolylineOptions::default()
+        };
+        assert!(edge.check_samples(38.0).is_ok());
+        let off = PolylineOptions {
+            clearance: 0.0,
+            ..tiny
+        };
+        assert!(polyline_optimise(&g, &path, &off).is_ok());
     }
 
     proptest! {

@@ -160,16 +160,9 @@ fn shortcut_from_goal(keep: &[usize], sees: &impl Fn(usize, usize) -> bool) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::test_grids::grid2;
     use crate::grid::distance::inflate;
     use proptest::prelude::*;
-
-    fn grid2(n: usize, blocked: &[[usize; 2]]) -> OccupancyGrid {
-        let mut flags = vec![false; n * n];
-        for b in blocked {
-            flags[b[0] * n + b[1]] = true;
-        }
-        OccupancyGrid::from_blocked(&[n, n], flags).unwrap()
-    }
 
     fn p2(x: f64, y: f64) -> [f64; 3] {
         [x, y, 0.0]

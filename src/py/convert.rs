@@ -1,5 +1,6 @@
-//! Argument extraction shared by the bindings: points, point lists, paths.
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+//! Argument extraction shared by the bindings (points, point lists, paths) and the one
+//! converter of point and cell lists back into NumPy arrays.
+use numpy::{Element, PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt};
@@ -156,18 +157,39 @@ pub fn path_points(
     Ok((pts, d))
 }
 
-/// An (N, d) int64 array of cells.
-pub fn cell_array<'py>(
+/// A coordinate type the bindings return: real points as float64, cells as int64.
+pub trait Coordinate: Copy {
+    type Element: Element;
+    fn element(self) -> Self::Element;
+}
+
+impl Coordinate for f64 {
+    type Element = f64;
+    fn element(self) -> f64 {
+        self
+    }
+}
+
+impl Coordinate for usize {
+    type Element = i64;
+    fn element(self) -> i64 {
+        self as i64
+    }
+}
+
+/// A new (N, d) NumPy array of the first `d` coordinates of each row (points, cells, paths).
+pub fn rows_array<'py, T: Coordinate, const N: usize>(
     py: Python<'py>,
-    path: &[[usize; 3]],
+    rows: &[[T; N]],
     d: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<i64> = path
+    let d = d.min(N);
+    let flat: Vec<T::Element> = rows
         .iter()
-        .flat_map(|p| p[..d].iter().map(|&v| v as i64))
+        .flat_map(|r| r[..d].iter().map(|&v| v.element()))
         .collect();
     Ok(PyArray1::from_vec(py, flat)
-        .reshape([path.len(), d])?
+        .reshape([rows.len(), d])?
         .into_any())
 }
 

@@ -1,13 +1,14 @@
 //! Bindings of method 2: the three-stage polyline optimisation, the potential fields and the
 //! fusion simulator. The configuration is any Python object with `FusionConfig`'s attributes
 //! (uavplan.fusion.FusionConfig); it is read and validated here, once per call.
-use super::convert::{cell, path_points, point, type_name};
+use super::convert::{cell, path_points, point, rows_array, type_name};
 use super::grid::PyOccupancyGrid;
-use crate::field::fusion::simulate_many;
-use crate::field::{
-    plan_global, FieldKind, FusionConfig, FusionOutcome, GlobalPlan, Motion, MovingObstacle,
-    ObstacleDistance,
+use crate::field::FieldKind;
+use crate::fusion::{
+    plan_global, simulate_many, FusionConfig, FusionOutcome, GlobalPlan, Motion, MovingObstacle,
 };
+use crate::grid::ObstacleDistance;
+use crate::CoreError;
 use crate::path::polyline::{polyline_optimise as optimise, PolylineOptions};
 use crate::search::Heuristic;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -77,12 +78,23 @@ fn config(obj: &Bound<'_, PyAny>) -> PyResult<FusionConfig> {
     };
     cfg.heuristic = heuristic.parse::<Heuristic>()?;
     cfg.dynamic_weight = attr(obj, "dynamic_weight", "a bool")?;
-    // The polyline options are FusionConfig's polyline_* fields in Python.
-    cfg.polyline
-        .validate()
-        .map_err(|e| PyValueError::new_err(format!("polyline_{e}")))?;
+    cfg.polyline.validate().map_err(polyline_error)?;
     cfg.validate()?;
     Ok(cfg)
+}
+
+/// An error of the polyline options, named as FusionConfig's `polyline_*` fields in Python;
+/// other errors pass unchanged.
+fn polyline_error(e: CoreError) -> PyErr {
+    let m = e.to_string();
+    if ["safety_distance:", "sample_interval:", "clearance:"]
+        .iter()
+        .any(|name| m.starts_with(name))
+    {
+        PyValueError::new_err(format!("polyline_{m}"))
+    } else {
+        e.into()
+    }
 }
 
 /// Validates a FusionConfig-like object; raises ValueError/TypeError naming the parameter.
@@ -146,18 +158,6 @@ fn scenarios(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<MovingObstacle>>> {
         .collect()
 }
 
-fn points2<'py>(py: Python<'py>, pts: &[[f64; 2]]) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = pts.iter().flatten().copied().collect();
-    Ok(PyArray1::from_vec(py, flat)
-        .reshape([pts.len(), 2])?
-        .into_any())
-}
-
-fn points3as2<'py>(py: Python<'py>, pts: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>> {
-    let two: Vec<[f64; 2]> = pts.iter().map(|p| [p[0], p[1]]).collect();
-    points2(py, &two)
-}
-
 /// The three stages of the polyline optimisation of an (N, 2) float64 path: (first, second, third).
 #[pyfunction]
 #[pyo3(signature = (grid, path, safety_distance=4.0, sample_interval=0.25, clearance=1.0))]
@@ -184,9 +184,9 @@ pub fn polyline_optimise<'py>(
     };
     let stages = py.detach(|| optimise(g, &pts, &opts))?;
     (
-        points3as2(py, &stages.first)?,
-        points3as2(py, &stages.second)?,
-        points3as2(py, &stages.third)?,
+        rows_array(py, &stages.first, 2)?,
+        rows_array(py, &stages.second, 2)?,
+        rows_array(py, &stages.third, 2)?,
     )
         .into_pyobject(py)
 }
@@ -290,18 +290,12 @@ pub fn apf_field<'py>(
 
 /// (status, grid path (N, 2) int64, expanded, generated, elapsed_s, stages or None)
 fn plan_tuple<'py>(py: Python<'py>, plan: &GlobalPlan) -> PyResult<Bound<'py, PyTuple>> {
-    let cells: Vec<i64> = plan
-        .search
-        .path
-        .iter()
-        .flat_map(|p| [p[0] as i64, p[1] as i64])
-        .collect();
-    let path = PyArray1::from_vec(py, cells).reshape([plan.search.path.len(), 2])?;
+    let path = rows_array(py, &plan.search.path, 2)?;
     let stages = match &plan.polyline {
         Some(s) => Some((
-            points3as2(py, &s.first)?,
-            points3as2(py, &s.second)?,
-            points3as2(py, &s.third)?,
+            rows_array(py, &s.first, 2)?,
+            rows_array(py, &s.second, 2)?,
+            rows_array(py, &s.third, 2)?,
         )),
         None => None,
     };
@@ -330,7 +324,7 @@ fn outcome_tuple<'py>(py: Python<'py>, o: &FusionOutcome) -> PyResult<Bound<'py,
     let positions = PyArray1::from_vec(py, flat).reshape([rows, k, 2])?;
     let items: Vec<Bound<'py, PyAny>> = vec![
         o.status.as_str().into_pyobject(py)?.into_any(),
-        points2(py, &o.trajectory)?,
+        rows_array(py, &o.trajectory, 2)?,
         PyArray1::from_vec(py, o.times.clone()).into_any(),
         o.iterations.into_pyobject(py)?.into_any(),
         o.path_length.into_pyobject(py)?.into_any(),
@@ -369,8 +363,9 @@ pub fn fusion_run<'py>(
     let (plan, outcomes) = py.detach(|| {
         let plan = pool.with(|ws| plan_global(grid, &s, &t, &cfg, ws))?;
         let outcomes = simulate_many(grid, &plan, &scenarios, &cfg);
-        Ok::<_, crate::CoreError>((plan, outcomes))
-    })?;
+        Ok::<_, CoreError>((plan, outcomes))
+    })
+    .map_err(polyline_error)?;
     let many = outcomes.len() > 1;
     let list = PyList::empty(py);
     for (i, o) in outcomes.into_iter().enumerate() {

@@ -3,13 +3,13 @@
 //! `clearance` is applied here: the grid is inflated by it once per call (with the interpreter
 //! released) and the core runs on the inflated grid. Passing `grid.inflate(r)` with clearance 0
 //! gives the same result without repeating the inflation.
-use super::convert::{path_points, type_name};
+use super::convert::{path_points, rows_array, type_name};
 use super::grid::PyOccupancyGrid;
 use crate::error::Result;
 use crate::grid::{distance, OccupancyGrid};
 use crate::path::prune_floyd as floyd;
 use crate::smooth::{self, BsplineOptions};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use numpy::PyReadonlyArray2;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -33,7 +33,7 @@ pub fn prune_floyd<'py>(
             floyd::prune_floyd(c, &pts, corner_cutting)
         })
     })?;
-    point_array(py, &out, g.ndim())
+    rows_array(py, &out, g.ndim())
 }
 
 /// Cubic B-spline smoothing of (N, d) float64 waypoints. Returns (points, control_points,
@@ -75,8 +75,8 @@ pub fn bspline<'py>(
     let s = py.detach(|| with_clearance(g, clearance, |c| smooth::bspline(c, &pts, &opts)))?;
     let d = g.ndim();
     (
-        point_array(py, &s.points, d)?,
-        point_array(py, &s.control_points, d)?,
+        rows_array(py, &s.points, d)?,
+        rows_array(py, &s.control_points, d)?,
         s.collision_free,
         s.repairs,
         s.fallback,
@@ -136,12 +136,4 @@ fn points(what: &str, obj: &Bound<'_, PyAny>, grid: &OccupancyGrid) -> PyResult<
         )));
     }
     Ok(pts)
-}
-
-/// An (M, d) float64 array of points.
-fn point_array<'py>(py: Python<'py>, pts: &[[f64; 3]], d: usize) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = pts.iter().flat_map(|p| p[..d].iter().copied()).collect();
-    Ok(PyArray1::from_vec(py, flat)
-        .reshape([pts.len(), d])?
-        .into_any())
 }

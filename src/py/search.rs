@@ -1,5 +1,5 @@
 //! Bindings of the A* search: one query, or many in parallel, with the interpreter released.
-use super::convert::{cell, cell_array, cells, positive_count, real};
+use super::convert::{cell, cells, positive_count, real, rows_array};
 use super::grid::PyOccupancyGrid;
 use crate::path::metrics;
 use crate::search::{
@@ -9,69 +9,86 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-/// The search options as Python passes them; `weighting` names the f(n) formula.
-#[allow(clippy::too_many_arguments)]
-fn options(
-    heuristic: &str,
-    weighting: &str,
-    weight: Option<&Bound<'_, PyAny>>,
+/// The keyword-only search options exactly as Python passes them (`search` and `search_many`
+/// share the list); `weighting` names the f(n) formula.
+struct SearchKeywords<'a, 'py> {
+    heuristic: &'a str,
+    weighting: &'a str,
+    weight: Option<Bound<'py, PyAny>>,
     obstacle_factor: bool,
     dynamic_weight: bool,
-    w_max: Option<&Bound<'_, PyAny>>,
-    w_min: Option<&Bound<'_, PyAny>>,
-    max_iterations: Option<&Bound<'_, PyAny>>,
+    w_max: Option<Bound<'py, PyAny>>,
+    w_min: Option<Bound<'py, PyAny>>,
+    max_iterations: Option<Bound<'py, PyAny>>,
     corner_cutting: bool,
-    max_expansions: Option<&Bound<'_, PyAny>>,
-    neighborhood: &str,
-) -> PyResult<SearchOptions> {
-    let max_iterations = max_iterations
-        .map(|v| positive_count("max_iterations", v))
-        .transpose()?;
-    let value = |what: &str, v: Option<&Bound<'_, PyAny>>, default: f64| {
-        v.map_or(Ok(default), |v| real(what, v))
-    };
-    let weighting = match weighting {
-        "constant" => Weighting::Constant(value("weight", weight, 1.0)?),
-        "obstacle_ratio" => Weighting::ObstacleRatio { obstacle_factor, dynamic_weight },
-        "distance_ratio" => Weighting::DistanceRatio { dynamic_weight },
-        "adaptive" => Weighting::Adaptive {
-            w_max: value("w_max", w_max, 2.0)?,
-            w_min: value("w_min", w_min, 1.0)?,
-            max_iterations: max_iterations
-                .ok_or_else(|| PyValueError::new_err("max_iterations: the adaptive weight needs a positive integer"))?,
-        },
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "weighting: unknown name {other:?}; accepted: constant, obstacle_ratio, distance_ratio, adaptive"
-            )))
-        }
-    };
-    let neighborhood = match neighborhood {
-        "full" => Neighborhood::Full,
-        "five" => Neighborhood::FiveDirection { strict: false },
-        "five_strict" => Neighborhood::FiveDirection { strict: true },
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "neighborhood: unknown name {other:?}; accepted: full, five, five_strict"
-            )))
-        }
-    };
-    let max_expansions = max_expansions
-        .map(|v| positive_count("max_expansions", v))
-        .transpose()?;
-    Ok(SearchOptions {
-        heuristic: heuristic.parse::<Heuristic>()?,
-        weighting,
-        corner_cutting,
-        max_expansions,
-        neighborhood,
-    })
+    max_expansions: Option<Bound<'py, PyAny>>,
+    neighborhood: &'a str,
+}
+
+impl SearchKeywords<'_, '_> {
+    /// The core's options; errors name the keyword.
+    fn options(&self) -> PyResult<SearchOptions> {
+        let max_iterations = self
+            .max_iterations
+            .as_ref()
+            .map(|v| positive_count("max_iterations", v))
+            .transpose()?;
+        let value = |what: &str, v: &Option<Bound<'_, PyAny>>, default: f64| {
+            v.as_ref().map_or(Ok(default), |v| real(what, v))
+        };
+        let weighting = match self.weighting {
+            "constant" => Weighting::Constant(value("weight", &self.weight, 1.0)?),
+            "obstacle_ratio" => Weighting::ObstacleRatio {
+                obstacle_factor: self.obstacle_factor,
+                dynamic_weight: self.dynamic_weight,
+            },
+            "distance_ratio" => Weighting::DistanceRatio {
+                dynamic_weight: self.dynamic_weight,
+            },
+            "adaptive" => Weighting::Adaptive {
+                w_max: value("w_max", &self.w_max, 2.0)?,
+                w_min: value("w_min", &self.w_min, 1.0)?,
+                max_iterations: max_iterations.ok_or_else(|| {
+                    PyValueError::new_err(
+                        "max_iterations: the adaptive weight needs a positive integer",
+                    )
+                })?,
+            },
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "weighting: unknown name {other:?}; accepted: constant, obstacle_ratio, distance_ratio, adaptive"
+                )))
+            }
+        };
+        let neighborhood = match self.neighborhood {
+            "full" => Neighborhood::Full,
+            "five" => Neighborhood::FiveDirection { strict: false },
+            "five_strict" => Neighborhood::FiveDirection { strict: true },
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "neighborhood: unknown name {other:?}; accepted: full, five, five_strict"
+                )))
+            }
+        };
+        let max_expansions = self
+            .max_expansions
+            .as_ref()
+            .map(|v| positive_count("max_expansions", v))
+            .transpose()?;
+        Ok(SearchOptions {
+            heuristic: self.heuristic.parse::<Heuristic>()?,
+            weighting,
+            corner_cutting: self.corner_cutting,
+            max_expansions,
+            neighborhood,
+        })
+    }
 }
 
 /// (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
 fn outcome<'py>(py: Python<'py>, o: SearchOutcome, d: usize) -> PyResult<Bound<'py, PyTuple>> {
     let pts: Vec<[f64; 3]> = o.path.iter().map(|p| p.map(|v| v as f64)).collect();
-    let path = cell_array(py, &o.path, d)?;
+    let path = rows_array(py, &o.path, d)?;
     (
         o.status.as_str(),
         path,
@@ -111,19 +128,20 @@ pub fn search<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let (s, t) = (cell("start", start)?, cell("goal", goal)?);
-    let opts = options(
+    let opts = SearchKeywords {
         heuristic,
         weighting,
-        weight.as_ref(),
+        weight,
         obstacle_factor,
         dynamic_weight,
-        w_max.as_ref(),
-        w_min.as_ref(),
-        max_iterations.as_ref(),
+        w_max,
+        w_min,
+        max_iterations,
         corner_cutting,
-        max_expansions.as_ref(),
+        max_expansions,
         neighborhood,
-    )?;
+    }
+    .options()?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let out = py.detach(|| pool.with(|ws| planner::astar(grid, &s, &t, &opts, ws)))?;
@@ -161,19 +179,20 @@ pub fn search_many<'py>(
             t.len()
         )));
     }
-    let opts = options(
+    let opts = SearchKeywords {
         heuristic,
         weighting,
-        weight.as_ref(),
+        weight,
         obstacle_factor,
         dynamic_weight,
-        w_max.as_ref(),
-        w_min.as_ref(),
-        max_iterations.as_ref(),
+        w_max,
+        w_min,
+        max_iterations,
         corner_cutting,
-        max_expansions.as_ref(),
+        max_expansions,
         neighborhood,
-    )?;
+    }
+    .options()?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();

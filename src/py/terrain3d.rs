@@ -1,7 +1,7 @@
 //! Bindings of method 3: the paper's 3D terrain maps, the RRT and ACO baselines, and
 //! piecewise Bezier smoothing. Each call validates, releases the interpreter, and returns a
 //! plain tuple that `uavplan.planners3d` wraps in a frozen result.
-use super::convert::{cell, cell_array, path_points};
+use super::convert::{cell, path_points, rows_array};
 use super::grid::PyOccupancyGrid;
 use crate::grid::terrain::{self, Terrain};
 use crate::sampling::{self, RrtOptions, RrtVariant};
@@ -66,18 +66,11 @@ pub fn paper_terrain_points(size: usize) -> PyResult<PointLists> {
     Ok((scale(&terrain::SINGLE_TARGET)?, scale(&terrain::MISSION)?))
 }
 
-fn float_array<'py>(py: Python<'py>, pts: &[[f64; 3]], d: usize) -> PyResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = pts.iter().flat_map(|p| p[..d].to_vec()).collect();
-    Ok(PyArray1::from_vec(py, flat)
-        .reshape([pts.len(), d])?
-        .into_any())
-}
-
 /// RRT / RRT*. Returns (status, path (N, d) float64, cost, samples, tree_size, examined,
-/// accepted, elapsed_s, seed, memory_bytes).
+/// accepted, elapsed_s, seed, memory_bytes, stopped_by).
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, variant="rrt", step=20.0, goal_bias=0.05,
-    max_samples=200_000, time_limit_s=60.0, seed=0, corner_cutting=false, rewire_factor=1.1))]
+    max_samples=200_000, time_limit_s=None, seed=0, corner_cutting=false, rewire_factor=1.1))]
 #[allow(clippy::too_many_arguments)]
 pub fn rrt<'py>(
     py: Python<'py>,
@@ -88,7 +81,7 @@ pub fn rrt<'py>(
     step: f64,
     goal_bias: f64,
     max_samples: u64,
-    time_limit_s: f64,
+    time_limit_s: Option<f64>,
     seed: u64,
     corner_cutting: bool,
     rewire_factor: f64,
@@ -118,7 +111,7 @@ pub fn rrt<'py>(
     let o = py.detach(|| sampling::rrt(grid, &s, &t, &opts))?;
     (
         o.status.as_str(),
-        float_array(py, &o.path, grid.ndim())?,
+        rows_array(py, &o.path, grid.ndim())?,
         o.cost,
         o.samples,
         o.tree_size,
@@ -127,16 +120,17 @@ pub fn rrt<'py>(
         o.elapsed_s,
         o.seed,
         o.memory_bytes,
+        o.stopped_by.as_str(),
     )
         .into_pyobject(py)
 }
 
 /// Ant colony optimisation. Returns (status, path (N, d) int64, cost, (iterations,
 /// best_iteration, walks, arrivals, steps), (examined, feasible, accepted), elapsed_s, seed,
-/// memory_bytes).
+/// memory_bytes, stopped_by).
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, ants=20, iterations=50, alpha=1.0, beta=2.0, rho=0.1,
-    q=1.0, visibility="detour", max_steps=None, time_limit_s=60.0, seed=0, corner_cutting=false))]
+    q=1.0, visibility="detour", max_steps=None, time_limit_s=None, seed=0, corner_cutting=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn aco<'py>(
     py: Python<'py>,
@@ -151,7 +145,7 @@ pub fn aco<'py>(
     q: f64,
     visibility: &str,
     max_steps: Option<usize>,
-    time_limit_s: f64,
+    time_limit_s: Option<f64>,
     seed: u64,
     corner_cutting: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
@@ -184,13 +178,14 @@ pub fn aco<'py>(
     let d = grid.ndim();
     (
         o.status.as_str(),
-        cell_array(py, &o.path, d)?,
+        rows_array(py, &o.path, d)?,
         o.cost,
         (o.iterations, o.best_iteration, o.walks, o.arrivals, o.steps),
         (o.examined, o.feasible, o.accepted),
         o.elapsed_s,
         o.seed,
         o.memory_bytes,
+        o.stopped_by.as_str(),
     )
         .into_pyobject(py)
 }
@@ -234,8 +229,8 @@ pub fn bezier<'py>(
     let controls = PyArray1::from_vec(py, flat).reshape([o.controls.len(), degree + 1, d])?;
     (
         o.status.as_str(),
-        float_array(py, &o.points, d)?,
-        float_array(py, &o.joints, d)?,
+        rows_array(py, &o.points, d)?,
+        rows_array(py, &o.joints, d)?,
         controls,
         PyArray1::from_vec(py, o.durations),
         o.rounds,

@@ -9,14 +9,18 @@
 //! the whole sample budget and returns the cheapest goal connection. `gamma` is OMPL's:
 //! `rewire_factor * 2 (1 + 1/d)^(1/d) (free volume / unit-ball volume)^(1/d)`.
 //!
+//! A run ends at the goal (RRT), when `max_samples` are drawn, or, only when one is given, at
+//! the wall-clock `time_limit_s`; `RrtOutcome::stopped_by` says which. Without a time limit a
+//! seeded run is the same on every machine.
+//!
 //! Search return rate counts: every candidate vertex tested (each extension's new point and
 //! each goal connection) is `examined`; each that passed the collision check and joined the
 //! tree is `accepted`.
-use super::Rng;
+use crate::rng::Rng;
 use crate::error::Result;
 use crate::grid::{line_of_sight, OccupancyGrid};
 use crate::invalid;
-use crate::search::SearchStatus;
+use crate::search::{check_time_limit, SearchStatus, StopReason};
 use std::time::Instant;
 
 /// Which tree planner.
@@ -36,10 +40,10 @@ pub struct RrtOptions {
     pub step: f64,
     /// Probability of sampling the goal itself, in [0, 1].
     pub goal_bias: f64,
-    /// Most samples drawn (>= 1).
+    /// Most samples drawn, 1 to [`MAX_SAMPLES`].
     pub max_samples: u64,
-    /// Wall-clock limit, seconds (> 0).
-    pub time_limit_s: f64,
+    /// Optional wall-clock limit, seconds (finite, > 0); `None` runs the whole budget.
+    pub time_limit_s: Option<f64>,
     pub seed: u64,
     /// Corner rule of the segment checks (as in `line_of_sight`).
     pub corner_cutting: bool,
@@ -54,7 +58,7 @@ impl Default for RrtOptions {
             step: 20.0,
             goal_bias: 0.05,
             max_samples: 200_000,
-            time_limit_s: 60.0,
+            time_limit_s: None,
             seed: 0,
             corner_cutting: false,
             rewire_factor: 1.1,
@@ -76,15 +80,13 @@ impl RrtOptions {
                 self.goal_bias
             ));
         }
-        if self.max_samples == 0 {
-            return Err(invalid!("max_samples: must be a positive integer, got 0"));
-        }
-        if self.time_limit_s.is_nan() || self.time_limit_s <= 0.0 {
+        if self.max_samples == 0 || self.max_samples > MAX_SAMPLES {
             return Err(invalid!(
-                "time_limit_s: must be a positive number of seconds, got {}",
-                self.time_limit_s
+                "max_samples: must be an integer from 1 to {MAX_SAMPLES}, got {}",
+                self.max_samples
             ));
         }
+        check_time_limit(self.time_limit_s)?;
         if !(self.rewire_factor > 0.0 && self.rewire_factor.is_finite()) {
             return Err(invalid!(
                 "rewire_factor: must be a positive number, got {}",
@@ -109,7 +111,13 @@ pub struct RrtOutcome {
     pub elapsed_s: f64,
     pub seed: u64,
     pub memory_bytes: usize,
+    /// What ended the run: the goal (RRT), the sample budget, or the time limit.
+    pub stopped_by: StopReason,
 }
+
+/// Most samples a run may draw: the tree keeps a vertex per accepted sample, and without a
+/// time limit the budget is the only bound on the work.
+pub const MAX_SAMPLES: u64 = 10_000_000;
 
 const NO_PARENT: u32 = u32::MAX;
 
@@ -146,6 +154,7 @@ pub fn rrt(
             elapsed_s: clock.elapsed().as_secs_f64(),
             seed: opts.seed,
             memory_bytes: 0,
+            stopped_by: StopReason::Goal,
         });
     }
     let mut rng = Rng::new(opts.seed);
@@ -167,8 +176,11 @@ pub fn rrt(
     let (mut examined, mut accepted, mut samples) = (0u64, 0u64, 0u64);
     let mut goal_links: Vec<u32> = Vec::new();
     let mut near = Vec::new();
+    let mut stopped_by = StopReason::Budget;
+    let over_time = |limit: f64| clock.elapsed().as_secs_f64() > limit;
     while samples < opts.max_samples {
-        if samples % 256 == 0 && clock.elapsed().as_secs_f64() > opts.time_limit_s {
+        if samples % 256 == 0 && opts.time_limit_s.is_some_and(over_time) {
+            stopped_by = StopReason::TimeLimit;
             break;
         }
         samples += 1;
@@ -235,6 +247,7 @@ pub fn rrt(
             }
         }
         if !star && !goal_links.is_empty() {
+            stopped_by = StopReason::Goal;
             break;
         }
     }
@@ -283,6 +296,7 @@ pub fn rrt(
         elapsed_s: clock.elapsed().as_secs_f64(),
         seed: opts.seed,
         memory_bytes,
+        stopped_by,
     })
 }
 
@@ -477,6 +491,13 @@ mod tests {
             check_path(&grid, &a, [2.0, 2.0, 5.0], [28.0, 2.0, 5.0]);
             let b = rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o).unwrap();
             assert_eq!((a.path.clone(), a.examined), (b.path, b.examined));
+            // RRT stops at its first connection; RRT* spends the whole budget.
+            match variant {
+                RrtVariant::Rrt => assert_eq!(a.stopped_by, StopReason::Goal),
+                RrtVariant::RrtStar => {
+                    assert_eq!((a.stopped_by, a.samples), (StopReason::Budget, o.max_samples))
+                }
+            }
             // Around the wall's end at y = 23.5: at least 2 * hypot(13, 21.5).
             assert!(a.cost >= 2.0 * 13f64.hypot(21.5) - 1e-9);
         }
@@ -521,7 +542,17 @@ mod tests {
         };
         let r = rrt(&grid, &[0, 0], &[9, 9], &o).unwrap();
         assert_eq!(r.status, SearchStatus::BudgetExhausted);
+        assert_eq!((r.stopped_by, r.samples), (StopReason::Budget, 500));
         assert!(r.path.is_empty() && r.cost.is_infinite());
+        // A time limit that has passed at the first check ends the run before any sample; the
+        // status is still "budget_exhausted", and `stopped_by` tells the two budgets apart.
+        let clock = RrtOptions {
+            time_limit_s: Some(f64::MIN_POSITIVE),
+            ..o
+        };
+        let t = rrt(&grid, &[0, 0], &[9, 9], &clock).unwrap();
+        assert_eq!(t.status, SearchStatus::BudgetExhausted);
+        assert_eq!((t.stopped_by, t.samples), (StopReason::TimeLimit, 0));
         for bad in [
             RrtOptions { step: 0.0, ..o },
             RrtOptions {
@@ -533,17 +564,44 @@ mod tests {
                 ..o
             },
             RrtOptions {
-                time_limit_s: 0.0,
+                max_samples: MAX_SAMPLES + 1,
+                ..o
+            },
+            RrtOptions {
+                time_limit_s: Some(0.0),
+                ..o
+            },
+            RrtOptions {
+                time_limit_s: Some(f64::NAN),
+                ..o
+            },
+            RrtOptions {
+                time_limit_s: Some(f64::INFINITY),
                 ..o
             },
         ] {
             assert!(rrt(&grid, &[0, 0], &[9, 9], &bad).is_err());
         }
+        let e = rrt(
+            &grid,
+            &[0, 0],
+            &[9, 9],
+            &RrtOptions {
+                max_samples: u64::MAX,
+                ..o
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("max_samples") && e.contains("10000000") && e.contains(&u64::MAX.to_string()),
+            "{e}"
+        );
         assert!(rrt(&grid, &[5, 0], &[9, 9], &o).is_err());
         let same = rrt(&grid, &[0, 0], &[0, 0], &o).unwrap();
         assert_eq!(
-            (same.status, same.path.len(), same.cost),
-            (SearchStatus::Found, 1, 0.0)
+            (same.status, same.path.len(), same.cost, same.stopped_by),
+            (SearchStatus::Found, 1, 0.0, StopReason::Goal)
         );
     }
 }

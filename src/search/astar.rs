@@ -4,6 +4,7 @@ use super::neighborhood::{
     five_direction_mask, goal_angle, move_table, moves, MoveSet, Neighborhood,
 };
 use super::open_list::{Keyed, OpenList};
+use super::status::SearchStatus;
 use super::weighting::{WeightPlan, Weighting};
 use super::workspace::{NodeStore, Store, Workspace, WorkspacePool, NO_PARENT};
 use crate::error::Result;
@@ -48,24 +49,6 @@ impl SearchOptions {
             ));
         }
         Ok(())
-    }
-}
-
-/// How a search ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SearchStatus {
-    Found,
-    NoPath,
-    BudgetExhausted,
-}
-
-impl SearchStatus {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            SearchStatus::Found => "found",
-            SearchStatus::NoPath => "no_path",
-            SearchStatus::BudgetExhausted => "budget_exhausted",
-        }
     }
 }
 

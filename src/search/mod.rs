@@ -1,12 +1,15 @@
-//! The one A* search and its options: heuristics, the paper's weightings and neighbourhoods.
+//! The one A* search and its options (heuristics, the paper's weightings and neighbourhoods),
+//! and the status vocabulary every planner reports in.
 mod astar;
 pub mod heuristic;
 pub mod neighborhood;
 mod open_list;
+mod status;
 pub mod weighting;
 mod workspace;
 
-pub use astar::{astar, astar_many, SearchOptions, SearchOutcome, SearchStatus};
+pub use astar::{astar, astar_many, SearchOptions, SearchOutcome};
+pub use status::{check_time_limit, SearchStatus, StopReason};
 pub use heuristic::Heuristic;
 pub use neighborhood::Neighborhood;
 pub use weighting::Weighting;

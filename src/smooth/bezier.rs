@@ -197,6 +197,27 @@ fn sample(ctrl: &[[f64; 3]], spacing: f64) -> Vec<[f64; 3]> {
     out
 }
 
+/// Checks that `spacing` keeps the samples of a curve through `joints` waypoints along a
+/// `length`-cell path within [`MAX_SAMPLES`]. A piece's control polygon is at most 1 + 2/n
+/// (< 2) times its chord and repairs may split each piece, so `2 length / spacing + 2 joints`
+/// bounds the samples of one fit; it must stay within half the limit.
+fn check_spacing(spacing: f64, length: f64, joints: usize) -> Result<()> {
+    let room = (MAX_SAMPLES / 2) as f64 - 2.0 * joints as f64;
+    let most = 2.0 * length / spacing + 2.0 * joints as f64;
+    if most <= (MAX_SAMPLES / 2) as f64 {
+        return Ok(());
+    }
+    let accepted = if room > 0.0 {
+        format!("at least {:.3e} cells for this path", 2.0 * length / room)
+    } else {
+        format!("none: {joints} waypoints are too many")
+    };
+    Err(invalid!(
+        "spacing: {spacing} cells along a {length:.3}-cell path through {joints} waypoints may \
+         take {most:.0} samples, above the limit of {MAX_SAMPLES} / 2 per fit; accepted: {accepted}"
+    ))
+}
+
 fn clear(grid: &OccupancyGrid, pts: &[[f64; 3]], corner_cutting: bool) -> bool {
     pts.windows(2)
         .all(|w| line_of_sight(grid, w[0], w[1], corner_cutting))
@@ -258,16 +279,7 @@ pub fn bezier(
             length: 0.0,
         });
     }
-    // A piece's control polygon is at most (1 + 2/n) times its chord: bound the samples.
-    let most = path_length(&joints) * 2.0 / opts.spacing + 2.0 * joints.len() as f64;
-    if most > (MAX_SAMPLES / 2) as f64 {
-        return Err(invalid!(
-            "spacing: {} cells along a {:.0}-cell path gives more than {MAX_SAMPLES} samples; \
-             use a larger spacing",
-            opts.spacing,
-            path_length(&joints)
-        ));
-    }
+    check_spacing(opts.spacing, path_length(&joints), joints.len())?;
     let mut tension = vec![1.0; joints.len()];
     let mut halvings = vec![0u32; joints.len() - 1];
     let mut inserted = 0;
@@ -466,5 +478,17 @@ mod tests {
             assert!(bezier(&grid, &w, &o).is_err());
         }
         assert!(bezier(&grid, &[], &BezierOptions::default()).is_err());
+        let tiny = BezierOptions {
+            spacing: 1e-9,
+            ..Default::default()
+        };
+        let e = bezier(&grid, &w, &tiny).unwrap_err().to_string();
+        assert!(
+            e.starts_with("spacing: 0.000000001 cells along a 5.657-cell path")
+                && e.contains("limit of 10000000")
+                && e.contains("accepted: at least 2.263e-6 cells"),
+            "{e}"
+        );
+        assert!(check_spacing(2.0 * 5.657 / 4_999_996.0, 5.657, 2).is_ok());
     }
 }

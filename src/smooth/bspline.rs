@@ -125,9 +125,10 @@ pub fn bspline(
         .filter(|&m| m < MAX_SAMPLES)
         .ok_or_else(|| {
             invalid!(
-                "samples_per_segment: {s} samples on each of up to {} segments exceed the limit \
-                 of {MAX_SAMPLES} points; use fewer samples or waypoints",
-                3 * n
+                "samples_per_segment: {s} samples on each of up to {} segments ({n} waypoints) \
+                 exceed the limit of {MAX_SAMPLES} points; accepted: 1 to {} for {n} waypoints",
+                3 * n,
+                (MAX_SAMPLES - 1) / (3 * n)
             )
         })?;
     let clear = |a: [f64; 3], b: [f64; 3]| line_of_sight(grid, a, b, opts.corner_cutting);
@@ -331,6 +332,7 @@ impl Curve {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::test_grids::grid2;
 
     fn close(a: [f64; 3], b: [f64; 3]) -> bool {
         (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12)
@@ -342,14 +344,6 @@ mod tests {
 
     fn chords_clear(g: &OccupancyGrid, pts: &[[f64; 3]], cc: bool) -> bool {
         pts.windows(2).all(|w| line_of_sight(g, w[0], w[1], cc))
-    }
-
-    fn grid2(n: usize, blocked: &[[usize; 2]]) -> OccupancyGrid {
-        let mut flags = vec![false; n * n];
-        for b in blocked {
-            flags[b[0] * n + b[1]] = true;
-        }
-        OccupancyGrid::from_blocked(&[n, n], flags).unwrap()
     }
 
     const P: [[f64; 3]; 4] = [
@@ -566,7 +560,20 @@ mod tests {
             samples_per_segment: MAX_SAMPLES,
             ..o
         };
-        assert!(bspline(&g, &[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]], &huge).is_err());
+        let e = bspline(&g, &[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]], &huge)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("samples_per_segment: 10000000 samples on each of up to 6 segments")
+                && e.contains("accepted: 1 to 1666666 for 2 waypoints"),
+            "{e}"
+        );
+        // One waypoint: up to 3 segments, so (MAX_SAMPLES - 1) / 3 is the largest accepted.
+        let most = BsplineOptions {
+            samples_per_segment: 3_333_333,
+            ..o
+        };
+        assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &most).is_ok());
     }
 
     /// Property: on random maps, smoothing a collision-free polyline through free cells never

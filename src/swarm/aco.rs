@@ -7,7 +7,9 @@
 //! Then every pheromone evaporates by ρ and each ant that reached the goal deposits `q / L` on
 //! the edges of its walk (L its cost). τ starts at `ants / d(start, goal)` (the AS rule
 //! τ0 = m / C, with the straight-line distance as C). The best walk of all iterations is
-//! returned. Runs stop after `iterations` or `time_limit_s`.
+//! returned. Runs stop after `iterations`, or, only when one is given, at the wall-clock
+//! `time_limit_s`; `AcoOutcome::stopped_by` says which. Without a time limit a seeded run is the
+//! same on every machine (walks draw from per-ant streams, whatever the thread count).
 //!
 //! Pheromone lives in a hash map keyed by directed edge (cell, move), so memory follows the
 //! edges ants used, not the 26 × 125 million edges of a 500³ grid. Evaporation is lazy and
@@ -26,9 +28,9 @@
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::invalid;
-use crate::sampling::Rng;
+use crate::rng::Rng;
 use crate::search::neighborhood::{moves, MoveSet};
-use crate::search::SearchStatus;
+use crate::search::{check_time_limit, SearchStatus, StopReason};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
@@ -60,7 +62,8 @@ pub struct AcoOptions {
     pub visibility: Visibility,
     /// Longest walk; `None` is 4 × the Chebyshev distance + 100.
     pub max_steps: Option<usize>,
-    pub time_limit_s: f64,
+    /// Optional wall-clock limit, seconds (finite, > 0); `None` runs every iteration.
+    pub time_limit_s: Option<f64>,
     pub seed: u64,
     pub corner_cutting: bool,
 }
@@ -76,7 +79,7 @@ impl Default for AcoOptions {
             q: 1.0,
             visibility: Visibility::Detour,
             max_steps: None,
-            time_limit_s: 60.0,
+            time_limit_s: None,
             seed: 0,
             corner_cutting: false,
         }
@@ -110,13 +113,7 @@ impl AcoOptions {
                 "max_steps: must be a positive integer or None, got 0"
             ));
         }
-        if self.time_limit_s.is_nan() || self.time_limit_s <= 0.0 {
-            return Err(invalid!(
-                "time_limit_s: must be a positive number of seconds, got {}",
-                self.time_limit_s
-            ));
-        }
-        Ok(())
+        check_time_limit(self.time_limit_s)
     }
 }
 
@@ -140,6 +137,30 @@ pub struct AcoOutcome {
     pub elapsed_s: f64,
     pub seed: u64,
     pub memory_bytes: usize,
+    /// What ended the run: every iteration ran (`Budget`) or the time limit stopped it.
+    pub stopped_by: StopReason,
+}
+
+/// Most ant steps a run may imply (ants × iterations × max_steps): without a time limit the
+/// budget is the only bound on the work.
+pub const MAX_WALK_STEPS: u64 = 1_000_000_000;
+
+/// Checks that `ants` walks of at most `max_steps` in each of `iterations` stay within
+/// [`MAX_WALK_STEPS`]; `default_steps` says whether `max_steps` is the default.
+fn check_work(ants: usize, iterations: u32, max_steps: usize, default_steps: bool) -> Result<()> {
+    let total = (ants as u128) * u128::from(iterations) * (max_steps as u128);
+    if total <= u128::from(MAX_WALK_STEPS) {
+        return Ok(());
+    }
+    let which = if default_steps {
+        " (the default, 4 x the Chebyshev distance + 100)"
+    } else {
+        ""
+    };
+    Err(invalid!(
+        "ants, iterations, max_steps: {ants} ants x {iterations} iterations x {max_steps} steps{which} \
+         = {total} ant steps, above the limit of {MAX_WALK_STEPS}; lower one of them"
+    ))
 }
 
 /// A splitmix finaliser as hasher for integer keys (cells and edges are already unique).
@@ -326,13 +347,17 @@ pub fn aco(
     let mv = moves(grid, opts.corner_cutting);
     let si = s.map(|v| v as i64);
     let chebyshev = (0..3).map(|k| s[k].abs_diff(g[k])).max().unwrap_or(0);
+    let max_steps = opts
+        .max_steps
+        .unwrap_or(chebyshev.saturating_mul(4).saturating_add(100));
+    check_work(opts.ants, opts.iterations, max_steps, opts.max_steps.is_none())?;
     let colony = Colony {
         cells: grid.cells(),
         mv: &mv,
         goal: g.map(|v| v as f64),
         start: (grid.index(s), si),
         goal_idx: grid.index(g),
-        max_steps: opts.max_steps.unwrap_or(4 * chebyshev + 100),
+        max_steps,
         opts,
     };
     let straight = colony.h(si).max(1.0);
@@ -357,9 +382,12 @@ pub fn aco(
         elapsed_s: 0.0,
         seed: opts.seed,
         memory_bytes: 0,
+        stopped_by: StopReason::Budget,
     };
+    let over_time = |limit: f64| clock.elapsed().as_secs_f64() > limit;
     for it in 0..opts.iterations {
-        if clock.elapsed().as_secs_f64() > opts.time_limit_s {
+        if opts.time_limit_s.is_some_and(over_time) {
+            out.stopped_by = StopReason::TimeLimit;
             break;
         }
         let first = u64::from(it) * opts.ants as u64;
@@ -451,6 +479,17 @@ mod tests {
         assert!(a.accepted <= a.feasible && a.feasible <= a.examined && a.arrivals <= a.walks);
         let b = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o).unwrap();
         assert_eq!((a.path, a.examined), (b.path, b.examined));
+        assert_eq!((a.stopped_by, a.iterations), (StopReason::Budget, 10));
+        // A time limit already passed at the first check: no iteration, "budget_exhausted".
+        let clock = AcoOptions {
+            time_limit_s: Some(f64::MIN_POSITIVE),
+            ..o
+        };
+        let t = aco(&grid, &[1, 1, 2], &[18, 18, 3], &clock).unwrap();
+        assert_eq!(
+            (t.status, t.stopped_by, t.iterations),
+            (SearchStatus::BudgetExhausted, StopReason::TimeLimit, 0)
+        );
     }
 
     #[test]
@@ -463,10 +502,29 @@ mod tests {
             (AcoOptions { beta: -1.0, ..o }, "beta"),
             (AcoOptions { q: 0.0, ..o }, "q"),
             (AcoOptions { iterations: 0, ..o }, "iterations"),
+            (
+                AcoOptions {
+                    time_limit_s: Some(-1.0),
+                    ..o
+                },
+                "time_limit_s",
+            ),
+            (
+                AcoOptions {
+                    ants: 1000,
+                    iterations: 1000,
+                    max_steps: Some(1001),
+                    ..o
+                },
+                "ants, iterations, max_steps",
+            ),
         ] {
             let e = aco(&grid, &[1, 1, 2], &[18, 18, 3], &bad).unwrap_err();
             assert!(e.to_string().starts_with(name), "{e}");
         }
+        let e = check_work(1000, 1000, 1001, false).unwrap_err().to_string();
+        assert!(e.contains("= 1001000000 ant steps") && e.contains("limit of 1000000000"), "{e}");
+        assert!(check_work(1000, 1000, 1000, false).is_ok());
     }
 
     #[test]

@@ -30,8 +30,11 @@ from typing import Any, Literal, Optional, Union
 
 import numpy as np
 
-from . import _core
-from ._core import OccupancyGrid
+from .. import _core
+from .._args import occupancy
+from .._core import OccupancyGrid
+from ..metrics import turning_angle
+from ..result import Result
 
 __all__ = [
     "FieldSample",
@@ -160,39 +163,34 @@ class MovingObstacle:
 
 
 @dataclass(frozen=True)
-class GlobalPlan:
-    """Steps 2 and 3 of Table 4. ``grid_path``: the A* cells (f = g + w(n)(1 + r/R) h), (N, 2)
-    int64; ``expanded``/``generated``: that search's node counts; ``first``, ``second`` and
-    ``polyline`` (the third stage, the path the UAV flies): the polyline stages as (M, 2)
-    float64, ``None`` when no path was found."""
+class GlobalPlan(Result):
+    """Steps 2 and 3 of Table 4. ``path``: the optimised polyline (the third stage, the path the
+    UAV flies), with its ``length`` and ``turning_angle_deg``; ``grid_path``: the A* cells
+    (f = g + w(n)(1 + r/R) h), (N, 2) int64; ``expanded``/``generated``: that search's node
+    counts; ``first``, ``second``: the first two polyline stages as (M, 2) float64, ``None`` when
+    no path was found."""
 
-    status: str
     grid_path: np.ndarray = field(repr=False)
     expanded: int
     generated: int
-    elapsed_s: float
     first: Optional[np.ndarray] = field(repr=False)
     second: Optional[np.ndarray] = field(repr=False)
-    polyline: Optional[np.ndarray] = field(repr=False)
 
     @property
-    def found(self) -> bool:
-        return self.status == "found"
-
-    @property
-    def length(self) -> float:
-        """Length of the optimised polyline (nan when nothing was found)."""
-        return _length(self.polyline) if self.polyline is not None else math.nan
+    def polyline(self) -> Optional[np.ndarray]:
+        """The optimised polyline (``path``), None when no path was found."""
+        return self.path if self.found else None
 
 
 @dataclass(frozen=True)
-class FusionResult:
+class FusionResult(Result):
     """One flight (Table 4, steps 4 to 7).
 
-    ``status``: "reached", "iteration_limit" or "no_path" (the global search failed).
-    ``trajectory`` (N, 2) with ``times`` (N,) in seconds: the start, every iteration's end and
-    every path node passed within one. ``iterations``: steps taken (each at most ``step`` long,
-    waiting included). ``path_length``: length of the trajectory. ``min_clearance_cells``:
+    ``status``: "found" (the goal was reached), "budget_exhausted" (``max_iterations`` ran
+    out) or "no_path" (the global search failed). ``path`` (N, 2) with ``times`` (N,) in
+    seconds: the flown trajectory, the start, every iteration's end and every path node passed
+    within one; ``length`` and ``turning_angle_deg`` are its metrics (NaN when the goal was not
+    reached). ``iterations``: steps taken (each at most ``step`` long, waiting included). ``min_clearance_cells``:
     smallest distance from the trajectory to a blocked cell's square; ``min_clearance_obstacles``
     (K,): per moving obstacle, smallest distance to its surface. ``apf_activations``: switches to
     the field; ``apf_iterations``: iterations it steered. ``local_minima``/``oscillations``:
@@ -202,11 +200,8 @@ class FusionResult:
     boundary. ``seed``: the seed the obstacles were drawn from, if they were.
     """
 
-    status: str
-    trajectory: np.ndarray = field(repr=False)
     times: np.ndarray = field(repr=False)
     iterations: int
-    path_length: float
     min_clearance_cells: float
     min_clearance_obstacles: np.ndarray = field(repr=False)
     apf_activations: int
@@ -217,20 +212,15 @@ class FusionResult:
     escape_failures: int
     collisions: int
     obstacle_positions: np.ndarray = field(repr=False)
-    elapsed_s: float
     plan: GlobalPlan = field(repr=False)
     obstacles: tuple[MovingObstacle, ...] = field(repr=False)
     config: FusionConfig = field(repr=False)
     seed: Optional[int] = None
 
     @property
-    def reached(self) -> bool:
-        return self.status == "reached"
-
-    @property
     def time_to_goal(self) -> float:
         """Seconds until the goal was reached (nan if it was not)."""
-        return float(self.times[-1]) if self.reached else math.nan
+        return float(self.times[-1]) if self.found else math.nan
 
     @property
     def min_clearance(self) -> float:
@@ -521,16 +511,7 @@ def _config(config: Any) -> FusionConfig:
 
 
 def _grid(grid: Any) -> OccupancyGrid:
-    if isinstance(grid, OccupancyGrid):
-        occupancy = grid
-    else:
-        array = np.asarray(grid)
-        if array.ndim != 2:
-            raise ValueError(f"grid: method 2 works on 2D grids [x, y], got an array of shape {array.shape}")
-        occupancy = OccupancyGrid(array)
-    if occupancy.ndim != 2:
-        raise ValueError(f"grid: method 2 works on 2D grids [x, y], got shape {occupancy.shape}")
-    return occupancy
+    return occupancy(grid, 2, "method 2 (the fusion)")
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -544,21 +525,36 @@ def _length(path: np.ndarray) -> float:
 
 def _plan(raw: tuple) -> GlobalPlan:
     status, cells, expanded, generated, elapsed, stages = raw
-    first = second = third = None
+    first = second = None
+    third = _frozen(np.zeros((0, 2)))
     if stages is not None:
         first, second, third = (_frozen(s) for s in stages)
-    return GlobalPlan(status, _frozen(cells), int(expanded), int(generated), float(elapsed), first, second, third)
+    return GlobalPlan(
+        status=status,
+        path=third,
+        length=_length(third) if stages is not None else math.nan,
+        turning_angle_deg=turning_angle(third) if stages is not None else math.nan,
+        elapsed_s=float(elapsed),
+        grid_path=_frozen(cells),
+        expanded=int(expanded),
+        generated=int(generated),
+        first=first,
+        second=second,
+    )
 
 
 def _result(raw: tuple, plan: GlobalPlan, obstacles: tuple, config: FusionConfig, seed: Optional[int]) -> FusionResult:
     (status, trajectory, times, iterations, length, clear_cells, clear_obs, activations, apf_iterations,
      minima, oscillations, escapes, failures, collisions, positions, elapsed) = raw
+    found = status == "found"
     return FusionResult(
         status=status,
-        trajectory=_frozen(trajectory),
+        path=_frozen(trajectory),
+        length=float(length) if found else math.nan,
+        turning_angle_deg=turning_angle(trajectory) if found else math.nan,
+        elapsed_s=float(elapsed),
         times=_frozen(times),
         iterations=int(iterations),
-        path_length=float(length),
         min_clearance_cells=float(clear_cells),
         min_clearance_obstacles=_frozen(clear_obs),
         apf_activations=int(activations),
@@ -569,7 +565,6 @@ def _result(raw: tuple, plan: GlobalPlan, obstacles: tuple, config: FusionConfig
         escape_failures=int(failures),
         collisions=int(collisions),
         obstacle_positions=_frozen(positions),
-        elapsed_s=float(elapsed),
         plan=plan,
         obstacles=obstacles,
         config=config,

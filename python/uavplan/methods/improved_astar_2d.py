@@ -18,13 +18,14 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core
-from ._core import OccupancyGrid
-from .metrics import path_length, turning_angle
-from .planners3d import mission_3d
-from .planning import astar
-from .postprocess import SmoothResult, bspline, prune_floyd
-from .result import PlanResult
+from .. import _core
+from .._args import occupancy
+from .._core import OccupancyGrid
+from ..metrics import path_length, turning_angle
+
+from ..search import astar
+from ..postprocess import SmoothResult, bspline, prune_floyd
+from ..result import PlanResult, Result
 
 __all__ = [
     "PAPER_DIRECTIONS",
@@ -34,7 +35,6 @@ __all__ = [
     "goal_angle",
     "improved_2d",
     "kept_directions",
-    "mission_3d",
     "traditional_2d",
 ]
 
@@ -63,14 +63,16 @@ class StageMetrics:
 
 
 @dataclass(frozen=True)
-class MethodResult:
+class MethodResult(Result):
     """One planner run with every stage kept.
 
-    ``raw`` is the grid path as float (N, 2); ``pruned`` the Floyd waypoints (None when not
-    pruned); ``smooth`` the B-spline result (None when not smoothed); ``trajectory`` the final
-    path (smoothed points, else pruned, else raw). ``metrics`` maps each stage that ran, in
-    order, among "raw", "pruned", "smooth", to its :class:`StageMetrics` (a plain dict, so that
-    results pickle; treat it as read-only); ``final`` is the last.
+    ``path`` is the final path (smoothed points, else pruned, else raw) with its ``length``,
+    ``turning_angle_deg`` and cumulative ``elapsed_s`` (the final stage's metrics); ``status``
+    is the search's. ``raw`` is the grid path as float (N, 2); ``pruned`` the Floyd waypoints
+    (None when not pruned); ``smooth`` the B-spline result (None when not smoothed).
+    ``metrics`` maps each stage that ran, in order, among "raw", "pruned", "smooth", to its
+    :class:`StageMetrics` (a plain dict, so that results pickle; treat it as read-only);
+    ``final`` is the last.
     """
 
     method: str
@@ -78,16 +80,7 @@ class MethodResult:
     raw: np.ndarray = field(repr=False)
     pruned: Optional[np.ndarray] = field(repr=False)
     smooth: Optional[SmoothResult] = field(repr=False)
-    trajectory: np.ndarray = field(repr=False)
     metrics: Mapping[str, StageMetrics]
-
-    @property
-    def found(self) -> bool:
-        return self.search.found
-
-    @property
-    def status(self) -> str:
-        return self.search.status
 
     @property
     def fallback_used(self) -> bool:
@@ -231,10 +224,7 @@ def _probe(grid: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> P
 def _occupancy(grid: Any) -> OccupancyGrid:
     """The grid as an :class:`OccupancyGrid`, converted once for the search and both
     post-processing stages."""
-    occupancy = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
-    if occupancy.ndim != 2:
-        raise ValueError(f"grid: method 1 plans on 2D grids [x, y], got a grid of shape {occupancy.shape}")
-    return occupancy
+    return occupancy(grid, 2, "method 1")
 
 
 def _assemble(
@@ -264,13 +254,17 @@ def _assemble(
         )
         for name, (path, elapsed) in stages.items()
     }
-    trajectory = next(reversed(stages.values()))[0]
+    final = next(reversed(metrics.values()))
     return MethodResult(
+        status=search.status,
+        path=next(reversed(stages.values()))[0],
+        length=final.length,
+        turning_angle_deg=final.turning_angle_deg,
+        elapsed_s=final.time_s,
         method=method,
         search=search,
         raw=raw,
         pruned=pruned,
         smooth=smoothed,
-        trajectory=trajectory,
         metrics=metrics,
     )

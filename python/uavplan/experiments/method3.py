@@ -2,7 +2,7 @@
 values; the paper's claims checked; the adaptive-weight A* against the MovingAI 3D optima; and
 the performance of the 500^3 queries.
 
-Every planner goes through the same pipeline (:func:`uavplan.planners3d.plan_3d`: plan, prune
+Every planner goes through the same pipeline (:func:`uavplan.methods.terrain_3d.plan_3d`: plan, prune
 with the improved Floyd algorithm, smooth with the piecewise Bezier curve), so path lengths are
 those of the final, smoothed paths; raw planner lengths are reported beside them. RRT, RRT* and
 ACO are run over :data:`SEEDS` and reported as mean and standard deviation; A* is deterministic.
@@ -17,31 +17,23 @@ import os
 import subprocess
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-from . import _core
-from .experiments import Table, report_directory, report_names
-from .maps import load_movingai, load_movingai_scenarios, movingai_dir
-from .planners3d import (
-    DEFAULT_BETA,
-    MissionResult,
-    Plan3D,
-    aco,
-    astar_adaptive,
-    mission_3d,
-    plan_3d,
-    rrt,
-)
-from .planning import astar, astar_many
-from .result import PlanResult
-from .terrain import MAPS, PAPER_SIZE, paper_3d, paper_3d_queries
+from .. import _core
+from ..maps.movingai import load_movingai, load_movingai_scenarios, movingai_dir
+from ..maps.terrain import MAPS, PAPER_SIZE, paper_3d, paper_3d_queries
+from ..methods.terrain_3d import DEFAULT_BETA, MissionResult, Plan3D, aco, astar_adaptive, mission_3d, plan_3d, rrt
+from ..result import PlanResult
+from ..search import astar, astar_many
+from .claims import Claim, decide
+from .table import Output, Progress, Report, Settings, Table, percent
 
 __all__ = [
     "PAPER_TABLE8",
@@ -56,7 +48,6 @@ __all__ = [
     "claims",
     "movingai_3d",
     "performance",
-    "reproduce_tables",
     "run_queries",
     "table8",
     "table9",
@@ -82,7 +73,6 @@ PLANNERS: Mapping[str, tuple[str, Mapping[str, Any], str]] = {
     "rrt_star": ("rrt", {"variant": "rrt_star", "max_samples": RRT_STAR_SAMPLES}, "RRT* (ours, stronger baseline)"),
     "astar": ("astar", {}, "Improved A* (adaptive w)"),
 }
-REPORTS = ("8", "9", "10", "11", "claims3d", "beta3d", "movingai3d", "perf3d")
 MOVINGAI_3D = ("Simple", "Complex", "A1", "BC1", "DA1")
 
 Result3D = Union[Plan3D, MissionResult]
@@ -106,14 +96,6 @@ class Runs:
     optimum_expanded: Mapping[int, int]
     build_s: Mapping[int, float]
     wall_s: float
-
-
-def _progress(enabled: bool) -> Callable[[str], None]:
-    def say(message: str) -> None:
-        if enabled:
-            print(f"[method 3] {message}", file=sys.stderr, flush=True)
-
-    return say
 
 
 def _run_one(grid, queries, kind: str, planner: str, seed: int) -> Result3D:
@@ -143,21 +125,20 @@ def run_queries(
     seeds = tuple(int(s) for s in seeds)
     if not seeds:
         raise ValueError("seeds: need at least one seed")
-    say = _progress(progress)
     clock = time.perf_counter()
     queries = paper_3d_queries(size)
     results: dict[tuple[int, str], tuple[Result3D, ...]] = {}
     optimum, optimum_expanded, build_s = {}, {}, {}
-    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+    bar = Progress(f"method 3 {kind} queries", len(MAPS) * len(planners), enabled=progress, unit="planner runs")
+    with bar, ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
         for k in MAPS:
             t = time.perf_counter()
             grid = paper_3d(k, size=size)
             build_s[k] = time.perf_counter() - t
-            say(f"{kind}: map {k} built in {build_s[k]:.2f} s")
             for planner in planners:
-                runs = (0,) if planner == "astar" else seeds
+                runs = (seeds[0],) if planner == "astar" else seeds
                 results[(k, planner)] = tuple(pool.map(partial(_run_one, grid, queries, kind, planner), runs))
-                say(f"{kind}: map {k} {planner} done")
+                bar.advance()
             legs = [(queries.start, queries.goal)] if kind == "single" else list(zip(queries.mission, queries.mission[1:]))
             best = [astar(grid, a, b, heuristic="octile") for a, b in legs]
             optimum[k] = float(sum(r.cost for r in best))
@@ -170,10 +151,6 @@ def _stats(values: Sequence[float]) -> tuple[float, float]:
     if v.size == 0:
         return math.nan, math.nan
     return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0
-
-
-def _percent(value: float, reference: float) -> float:
-    return 100.0 * (value - reference) / reference if reference and math.isfinite(value) else math.nan
 
 
 def _ensure(runs: Runs | None, kind: str, size: int, seeds: Sequence[int]) -> Runs:
@@ -196,7 +173,7 @@ def _setup_note(runs: Runs) -> str:
     q = paper_3d_queries(runs.size)
     what = f"start {q.start} -> goal {q.goal}" if runs.kind == "single" else " -> ".join(map(str, q.mission))
     return (
-        f"Maps: uavplan.terrain.paper_3d(k, size={runs.size}), our own terrain ({runs.size}^3 voxels; the paper's maps are "
+        f"Maps: uavplan.maps.paper_3d(k, size={runs.size}), our own terrain ({runs.size}^3 voxels; the paper's maps are "
         f"not published, so the columns compare different maps). Query: {what}."
     )
 
@@ -209,7 +186,7 @@ _PLANNER_NOTES = (
     "rho 0.1, Q 1, tau0 = ants / d(start, goal), visibility 1 / (0.1 + detour of the move), walks of at most "
     "4 x Chebyshev distance + 100 steps."),
     ("Every path is pruned (improved Floyd, uavplan.postprocess.prune_floyd) and smoothed (piecewise cubic Bezier, "
-    "uavplan.planners3d.bezier) in the same way; 'raw' is the planner's own path."),
+    "uavplan.methods.terrain_3d.bezier) in the same way; 'raw' is the planner's own path."),
 )
 
 
@@ -238,9 +215,9 @@ def _length_table(runs: Runs, number: int, paper: Mapping[int, tuple[float, ...]
                     mean,
                     std if planner != "astar" else None,
                     f"{len(found)}/{len(results)}",
-                    None if theirs is None else _percent(mean, theirs),
+                    None if theirs is None else percent(mean, theirs),
                     raw,
-                    _percent(mean, runs.optimum[k]) if runs.optimum[k] else None,
+                    percent(mean, runs.optimum[k]) if runs.optimum[k] else None,
                     secs,
                     repaired,
                 )
@@ -293,7 +270,7 @@ def _rate_table(runs: Runs, number: int, paper: Mapping[int, tuple[float, ...]])
                     theirs,
                     mean,
                     std if planner != "astar" else None,
-                    None if theirs is None else _percent(mean, theirs),
+                    None if theirs is None else percent(mean, theirs),
                     accepted,
                     examined,
                 )
@@ -345,54 +322,79 @@ def _mean(runs: Runs, k: int, planner: str, attr: str) -> float:
 
 def claims(single: Runs, mission: Runs) -> Table:
     """The paper's statements about Tables 8-11, each with the paper's numbers and ours."""
-    rows = []
+    return _claims(single, mission)[0]
 
-    def add(claim: str, paper_value: str, ours: str, held: bool) -> None:
-        rows.append((claim, paper_value, ours, "yes" if held else "no"))
+
+def _claims(single: Runs, mission: Runs) -> tuple[Table, tuple[Claim, ...]]:
+    rows = []
+    decided = []
+
+    def add(key: str, claim: str, paper_value: str, ours: str, outcomes: Mapping[str, bool], figures: Mapping[str, Any], headline: bool) -> None:
+        c = decide(f"m3.{key}", "claims3d", claim, paper_value, outcomes, figures=figures, headline=headline)
+        decided.append(c)
+        rows.append((claim, paper_value, ours, c.verdict))
 
     for runs, tl, tr in ((single, 8, 9), (mission, 10, 11)):
         for attr, table, better in (("length", tl, "shorter"), ("search_return_rate", tr, "higher")):
             for base in ("aco", "rrt"):
-                values = [(k, _mean(runs, k, "astar", attr), _mean(runs, k, base, attr)) for k in MAPS]
-                if attr == "length":
-                    held = all(a < b for _, a, b in values)
-                else:
-                    held = all(a > b for _, a, b in values)
-                ours = "; ".join(f"map {k}: {a:.3f} vs {b:.3f}" for k, a, b in values)
+                values = {k: (_mean(runs, k, "astar", attr), _mean(runs, k, base, attr)) for k in MAPS}
+                outcomes = {f"map {k}": (a < b if attr == "length" else a > b) for k, (a, b) in values.items()}
+                ours = "; ".join(f"map {k}: {a:.3f} vs {b:.3f}" for k, (a, b) in values.items())
                 paper = {8: PAPER_TABLE8, 9: PAPER_TABLE9, 10: PAPER_TABLE10, 11: PAPER_TABLE11}[table]
                 theirs = "; ".join(f"map {k}: {paper[k][2]} vs {paper[k][_PAPER_COLUMN[base]]}" for k in MAPS)
-                add(f"Table {table}: A* {better} than {base.upper()} on every map", theirs, ours, held)
+                what = "path" if attr == "length" else "search return rate"
+                add(
+                    f"table{table}.{attr}_vs_{base}",
+                    f"Table {table}: 3D A* {what} {better} than {base.upper()} ({runs.kind} query)",
+                    theirs,
+                    ours,
+                    outcomes,
+                    {f"map {k}": {"astar": a, base: b} for k, (a, b) in values.items()},
+                    headline=table in (8, 9),
+                )
     # Mission: length reductions relative to the baseline, rate increases relative to A*'s rate
     # (the formulas that give the paper's quoted percentages from its own tables).
     for base, low, high in (("aco", 10.10, 11.07), ("rrt", 2.05, 4.71)):
-        cut = [100 * (_mean(mission, k, base, "length") - _mean(mission, k, "astar", "length")) / _mean(mission, k, base, "length") for k in MAPS]
+        cut = {
+            k: 100 * (_mean(mission, k, base, "length") - _mean(mission, k, "astar", "length")) / _mean(mission, k, base, "length")
+            for k in MAPS
+        }
         add(
+            f"mission.length_cut_vs_{base}",
             f"Mission: A* shortens the path by {low}%-{high}% vs {base.upper()} ((base - A*) / base)",
             f"{low}%-{high}%",
-            ", ".join(f"{c:.2f}%" for c in cut),
-            all(c > 0 for c in cut),
+            ", ".join(f"{c:.2f}%" for c in cut.values()),
+            {f"map {k}": c > 0 for k, c in cut.items()},
+            {f"map {k} cut %": c for k, c in cut.items()},
+            headline=False,
         )
     for base, quoted in (("aco", "about 28%"), ("rrt", "26%-54%")):
-        gain = [
-            100 * (_mean(mission, k, "astar", "search_return_rate") - _mean(mission, k, base, "search_return_rate"))
+        gain = {
+            k: 100
+            * (_mean(mission, k, "astar", "search_return_rate") - _mean(mission, k, base, "search_return_rate"))
             / _mean(mission, k, "astar", "search_return_rate")
             for k in MAPS
-        ]
+        }
         add(
+            f"mission.rate_gain_vs_{base}",
             f"Mission: A* raises the search return rate by {quoted} vs {base.upper()} ((A* - base) / A*)",
             quoted,
-            ", ".join(f"{g:.1f}%" for g in gain),
-            all(g > 0 for g in gain),
+            ", ".join(f"{g:.1f}%" for g in gain.values()),
+            {f"map {k}": g > 0 for k, g in gain.items()},
+            {f"map {k} gain %": g for k, g in gain.items()},
+            headline=False,
         )
-    return Table(
+    table = Table(
         title="Method 3: the paper's claims on Tables 8-11, checked on our maps",
-        columns=("Claim", "Paper", "Ours (A* vs baseline, means)", "Held on our maps"),
+        columns=("Claim", "Paper", "Ours (A* vs baseline, means)", "Verdict on our maps"),
         rows=tuple(rows),
         notes=(
-            "'Held' asks only the direction of the comparison on every map (the size of the effect is in the 'Ours' column).",
+            "The verdict asks only the direction of the comparison on each map (the size of the effect is in the 'Ours' column): "
+            "holds on every map, holds partly on some, does not hold on none.",
             "Lengths are those of the final, pruned and smoothed paths; rates as defined under Table 9.",
         ),
     )
+    return table, tuple(decided)
 
 
 def _adaptive_with_beta(grid: Any, start: Any, goal: Any, *, beta: int) -> PlanResult:
@@ -450,7 +452,7 @@ def movingai_3d(
     map spread evenly over the scenario file, and its expansions against optimal A*."""
     root = directory or movingai_dir()
     if root is None or not (Path(root) / "3d").is_dir():
-        raise FileNotFoundError("MovingAI 3D maps not found: set UAVPLAN_MOVINGAI_DIR to the folder holding 3d/")
+        raise FileNotFoundError(f"directory: MovingAI 3D maps not found ({_MOVINGAI_HINT})")
     rows = []
     for name in maps:
         grid = load_movingai(Path(root) / "3d" / f"{name}.3dmap")
@@ -514,7 +516,7 @@ def movingai_3d(
 
 # --- Performance ----------------------------------------------------------------------------
 
-_PROBE = "import json, uavplan.terrain_experiments as t; print(json.dumps(t._probe({kind!r}, {size})))"
+_PROBE = "import json, uavplan.experiments.method3 as t; print(json.dumps(t._probe({kind!r}, {size})))"
 
 
 def _probe(kind: str, size: int) -> dict:
@@ -598,7 +600,7 @@ def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "
         rows=tuple(rows),
         notes=(
             "Each row is a fresh interpreter: python -c \"" + _PROBE.format(kind="<planner>", size=size) + "\"; "
-            "measured by: python -c \"from uavplan.terrain_experiments import performance; print(performance().to_markdown())\".",
+            "measured by: python -c \"from uavplan.experiments.method3 import performance; print(performance().to_markdown())\".",
             ("adaptive: the paper's improved A* (w = 2 - expansions / beta, beta = 1,000,000, Euclidean h); traditional: A* with "
             "w = 1 (Euclidean h). Work: expansions (A*), samples (RRT), ant steps (ACO). Planner memory: PlanResult.memory_bytes "
             "(node records + open list) or the tree / pheromone map. RSS: ru_maxrss of the process (peak)."),
@@ -606,58 +608,86 @@ def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "
     )
 
 
-# --- Reproduction hook ----------------------------------------------------------------------
+# --- Reports --------------------------------------------------------------------------------
+
+_MOVINGAI_HINT = "pass --movingai DIR or set UAVPLAN_MOVINGAI_DIR to the folder holding 3d/"
+# --quick: smaller terrain (the same generator at a lower resolution) and two seeds.
+QUICK_SIZE = 120
 
 
-def reproduce_tables(
-    tables: Iterable[str | int], out: str | os.PathLike | None = None, progress: bool = True
-) -> str:
-    """The requested method-3 reports as markdown, in the order given: "8".."11" (the paper's
-    tables, from one set of runs per query kind), "claims3d" (:func:`claims`), "beta3d"
-    (:func:`beta_study`), "movingai3d" (:func:`movingai_3d`) and "perf3d"
-    (:func:`performance`). With ``out`` (a directory, created if missing) also writes
-    ``table8.csv`` .. ``table11.csv``, ``claims3d.csv``, ``beta3d.csv``, ``movingai3d.csv``,
-    ``perf3d.csv``, and for "8" / "10" a 3D figure per map (``table8_map1.png``, ...)."""
-    names = report_names(tables, REPORTS, "method-3")
-    directory = report_directory(out)
-    clock = time.perf_counter()
-    cache: dict[str, Runs] = {}
-
-    def runs(kind: str) -> Runs:
-        if kind not in cache:
-            cache[kind] = run_queries(kind, progress=progress)
-        return cache[kind]
-
-    parts = []
-    for name in names:
-        if name in ("8", "9", "10", "11"):
-            kind = "single" if name in ("8", "9") else "mission"
-            builder = {"8": table8, "9": table9, "10": table10, "11": table11}[name]
-            table, stem = builder(runs(kind)), f"table{name}"
-        elif name == "claims3d":
-            table, stem = claims(runs("single"), runs("mission")), name
-        elif name == "beta3d":
-            table, stem = beta_study(), name
-        elif name == "movingai3d":
-            table, stem = movingai_3d(), name
-        else:
-            table, stem = performance(), name
-        parts.append(table.to_markdown())
-        if directory is not None:
-            table.to_csv(directory / f"{stem}.csv")
-            if name in ("8", "10"):
-                _figures(directory, stem, runs("single" if name == "8" else "mission"))
-    total = time.perf_counter() - clock
-    parts.append(f"_Method 3 reports {', '.join(names)}: {total:.1f} s wall time._")
-    return "\n\n".join(parts) + "\n"
+def _size(settings: Settings) -> int:
+    return QUICK_SIZE if settings.quick else PAPER_SIZE
 
 
-def _figures(directory: Path, stem: str, runs: Runs) -> None:
-    from .terrain_plot import plot_runs
+def _seeds(settings: Settings) -> tuple[int, ...]:
+    return tuple(settings.seed + i for i in range(2 if settings.quick else len(SEEDS)))
 
-    for k in MAPS:
-        fig = plot_runs(runs, k)
-        fig.savefig(directory / f"{stem}_map{k}.png", dpi=110)
+
+def _runs(settings: Settings, cache: dict, kind: str) -> Runs:
+    key = ("method 3", kind)
+    if key not in cache:
+        cache[key] = run_queries(kind, size=_size(settings), seeds=_seeds(settings), progress=settings.progress)
+    return cache[key]
+
+
+def _report_table(number: int, settings: Settings, cache: dict) -> Output:
+    kind = "single" if number in (8, 9) else "mission"
+    runs = _runs(settings, cache, kind)
+    paper = {8: PAPER_TABLE8, 9: PAPER_TABLE9, 10: PAPER_TABLE10, 11: PAPER_TABLE11}[number]
+    table = (_length_table if number in (8, 10) else _rate_table)(runs, number, paper)
+
+    def figures(directory: Path) -> list[Path]:
         import matplotlib.pyplot as plt
 
-        plt.close(fig)
+        from ..plot.method3 import plot_runs
+
+        paths = []
+        for k in MAPS:
+            figure = plot_runs(runs, k)
+            paths.append(directory / f"table{number}_map{k}.png")
+            figure.savefig(paths[-1], dpi=110)
+            plt.close(figure)
+        return paths
+
+    return Output(((f"table{number}", table),), (), figures if number in (8, 10) else None)
+
+
+def _report_claims(settings: Settings, cache: dict) -> Output:
+    table, decided = _claims(_runs(settings, cache, "single"), _runs(settings, cache, "mission"))
+    return Output((("claims3d", table),), decided)
+
+
+def _report_beta(settings: Settings, cache: dict) -> Output:
+    return Output((("beta3d", beta_study(size=_size(settings))),))
+
+
+def _movingai_root(settings: Settings) -> Optional[Path]:
+    root = settings.movingai or movingai_dir()
+    return Path(root) if root is not None and (Path(root) / "3d").is_dir() else None
+
+
+def _report_movingai(settings: Settings, cache: dict) -> Output:
+    table = movingai_3d(sample=5 if settings.quick else 40, directory=_movingai_root(settings))
+    return Output((("movingai3d", table),))
+
+
+def _missing_movingai(settings: Settings) -> Optional[str]:
+    if _movingai_root(settings) is not None:
+        return None
+    return f"needs the MovingAI 3D benchmark maps, which are not found here; {_MOVINGAI_HINT}"
+
+
+def _report_performance(settings: Settings, cache: dict) -> Output:
+    return Output((("perf3d", performance(size=_size(settings))),))
+
+
+REPORTS = (
+    Report("8", "Table 8: 3D path lengths, single target", 3, lambda s, c: _report_table(8, s, c)),
+    Report("9", "Table 9: 3D search return rates, single target", 3, lambda s, c: _report_table(9, s, c)),
+    Report("10", "Table 10: 3D path lengths, mission", 3, lambda s, c: _report_table(10, s, c)),
+    Report("11", "Table 11: 3D search return rates, mission", 3, lambda s, c: _report_table(11, s, c)),
+    Report("claims3d", "The claims of Tables 8-11", 3, _report_claims),
+    Report("beta3d", "The adaptive weight's beta", 3, _report_beta),
+    Report("movingai3d", "Adaptive-weight A* against the MovingAI 3D optima", 3, _report_movingai, _missing_movingai),
+    Report("perf3d", "Performance of the 500^3 queries", 3, _report_performance),
+)

@@ -9,10 +9,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .terrain import paper_3d_queries, paper_3d_surface
+from ..maps.terrain import paper_3d_queries, paper_3d_surface
 
 if TYPE_CHECKING:
-    from .terrain_experiments import Runs
+    from ..experiments.method3 import Runs
 
 __all__ = ["plot_paths", "plot_plan_view", "plot_runs", "plot_terrain"]
 

@@ -31,12 +31,13 @@ from typing import Any, Literal, Union
 
 import numpy as np
 
-from . import _core
-from ._args import flag, frozen, integer, real
-from ._core import OccupancyGrid
-from .metrics import path_length, turning_angle
-from .postprocess import prune_floyd
-from .result import PlanResult
+from .. import _core
+from .._args import flag, frozen, integer, occupancy, real
+from .._args import points as as_points
+from .._core import OccupancyGrid
+from ..metrics import path_length, turning_angle
+from ..postprocess import prune_floyd
+from ..result import PlanResult, Result
 
 __all__ = [
     "DEFAULT_BETA",
@@ -64,7 +65,7 @@ _SEED_LIMIT = 2**64
 
 
 def _grid(grid: Any) -> OccupancyGrid:
-    return grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
+    return occupancy(grid)
 
 
 def _rate(accepted: int, examined: int) -> float:
@@ -113,17 +114,12 @@ def astar_return_counts(result: PlanResult, ndim: int) -> tuple[int, int]:
 # --- RRT ------------------------------------------------------------------------------------
 
 
-class _Outcome:
-    """What every planner result answers: whether it found a path, and its search return rate
-    (accepted / examined candidate points, docs/interpretation.md)."""
+class _ReturnRate:
+    """The search return rate of a 3D planner's result (accepted / examined candidate points,
+    docs/interpretation.md)."""
 
-    status: str
     accepted: int
     examined: int
-
-    @property
-    def found(self) -> bool:
-        return self.status == "found"
 
     @property
     def search_return_rate(self) -> float:
@@ -131,22 +127,21 @@ class _Outcome:
 
 
 @dataclass(frozen=True)
-class TreeResult(_Outcome):
+class TreeResult(_ReturnRate, Result):
     """Outcome of :func:`rrt`: ``path`` (N, d) float64 from start to goal (empty unless found),
     ``cost`` its length, the samples drawn, the tree's size, the return-rate counters (every
     collision-free candidate joins the tree, so the collision-only reading of the rate is the
-    same), the time measured in Rust, the ``seed`` and the tree's memory."""
+    same), the time measured in Rust, the ``seed``, the tree's memory, and ``stopped_by``: what
+    ended the run ("goal": RRT connected, "budget": ``max_samples`` drawn, "time_limit")."""
 
     variant: str
-    status: str
-    path: np.ndarray = field(repr=False)
     cost: float
     samples: int
     tree_size: int
     examined: int
     accepted: int
-    elapsed_s: float
     seed: int
+    stopped_by: str
     memory_bytes: int = field(repr=False)
 
 
@@ -159,7 +154,7 @@ def rrt(
     step: float | None = None,
     goal_bias: float = 0.05,
     max_samples: int = 200_000,
-    time_limit_s: float = 60.0,
+    time_limit_s: float | None = None,
     seed: int = 0,
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
@@ -170,7 +165,10 @@ def rrt(
     budget) in the grid's continuous box. Every segment is checked with ``line_of_sight``.
 
     Defaults: goal bias 0.05 (OMPL's), ``step`` 4% of the longest side (20 cells on the paper's
-    500^3 maps). ``seed`` (0 to 2^64 - 1) fixes the run; it is recorded in the result.
+    500^3 maps). ``seed`` (0 to 2^64 - 1) fixes the run; it is recorded in the result. The run
+    stops at ``max_samples``, so a seed gives the same result on every machine; a
+    ``time_limit_s`` (seconds) adds a wall-clock stop, which makes results depend on the
+    machine; ``stopped_by`` in the result says which one ended the run.
     """
     g = _grid(grid)
     if step is None:
@@ -183,29 +181,49 @@ def rrt(
         step=real("step", step),
         goal_bias=real("goal_bias", goal_bias),
         max_samples=integer("max_samples", max_samples, 1, _SEED_LIMIT),
-        time_limit_s=real("time_limit_s", time_limit_s),
+        time_limit_s=None if time_limit_s is None else real("time_limit_s", time_limit_s),
         seed=integer("seed", seed, 0, _SEED_LIMIT),
         corner_cutting=flag("corner_cutting", corner_cutting),
         rewire_factor=real("rewire_factor", rewire_factor),
     )
-    status, path, cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory = raw
+    status, path, cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory, stopped_by = raw
     return TreeResult(
-        variant, status, frozen(path), cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory
+        status=status,
+        path=frozen(path),
+        **_metrics(status, path),
+        elapsed_s=elapsed,
+        variant=variant,
+        cost=cost,
+        samples=samples,
+        tree_size=tree_size,
+        examined=examined,
+        accepted=accepted,
+        seed=seed_used,
+        stopped_by=stopped_by,
+        memory_bytes=memory,
     )
+
+
+def _metrics(status: str, path: np.ndarray) -> dict[str, float]:
+    """The ``length`` and ``turning_angle_deg`` of a planner's path, NaN when nothing was found."""
+    found = status == "found"
+    return {
+        "length": path_length(path) if found else math.nan,
+        "turning_angle_deg": turning_angle(path) if found else math.nan,
+    }
 
 
 # --- ACO ------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class ColonyResult(_Outcome):
+class ColonyResult(_ReturnRate, Result):
     """Outcome of :func:`aco`: the best ant's ``path`` (N, d) int64 cells (empty unless an ant
     arrived), its ``cost`` (sum of step costs), iterations run and the one that found the path,
     ant walks started and arrived, ant steps, the return-rate counters, time measured in Rust,
-    the ``seed`` and the pheromone map's memory."""
+    the ``seed``, the pheromone map's memory, and ``stopped_by``: what ended the run ("budget":
+    every iteration ran, "time_limit")."""
 
-    status: str
-    path: np.ndarray = field(repr=False)
     cost: float
     iterations: int
     best_iteration: int
@@ -215,8 +233,8 @@ class ColonyResult(_Outcome):
     examined: int
     feasible: int
     accepted: int
-    elapsed_s: float
     seed: int
+    stopped_by: str
     memory_bytes: int = field(repr=False)
 
     @property
@@ -239,7 +257,7 @@ def aco(
     q: float = 1.0,
     visibility: str = "detour",
     max_steps: int | None = None,
-    time_limit_s: float = 60.0,
+    time_limit_s: float | None = None,
     seed: int = 0,
     corner_cutting: bool = False,
 ) -> ColonyResult:
@@ -250,7 +268,9 @@ def aco(
     eta = 1 / (0.1 + c_ij + d(j, goal) - d(i, goal)); ``"goal_distance"`` is the textbook
     1 / (1 + d(j, goal)). Walks end in dead ends or after ``max_steps`` (default 4 x the
     Chebyshev distance + 100). Ants of one iteration walk in parallel, each with its own stream
-    of ``seed``, so results do not depend on the thread count."""
+    of ``seed``, so results do not depend on the thread count. The run stops after
+    ``iterations``, so a seed gives the same result on every machine; a ``time_limit_s``
+    (seconds) adds a wall-clock stop (``stopped_by`` says which one ended the run)."""
     raw = _core.aco(
         grid,
         start,
@@ -263,13 +283,29 @@ def aco(
         q=real("q", q),
         visibility=visibility,
         max_steps=None if max_steps is None else integer("max_steps", max_steps, 1, 2**63),
-        time_limit_s=real("time_limit_s", time_limit_s),
+        time_limit_s=None if time_limit_s is None else real("time_limit_s", time_limit_s),
         seed=integer("seed", seed, 0, _SEED_LIMIT),
         corner_cutting=flag("corner_cutting", corner_cutting),
     )
-    status, path, cost, (its, best_it, walks, arrivals, steps), (examined, feasible, accepted), elapsed, seed_used, memory = raw
+    (status, path, cost, (its, best_it, walks, arrivals, steps), (examined, feasible, accepted), elapsed, seed_used, memory,
+     stopped_by) = raw
     return ColonyResult(
-        status, frozen(path), cost, its, best_it, walks, arrivals, steps, examined, feasible, accepted, elapsed, seed_used, memory
+        status=status,
+        path=frozen(path),
+        **_metrics(status, path),
+        elapsed_s=elapsed,
+        cost=cost,
+        iterations=its,
+        best_iteration=best_it,
+        walks=walks,
+        arrivals=arrivals,
+        steps=steps,
+        examined=examined,
+        feasible=feasible,
+        accepted=accepted,
+        seed=seed_used,
+        stopped_by=stopped_by,
+        memory_bytes=memory,
     )
 
 
@@ -281,14 +317,16 @@ class BezierResult:
     """Outcome of :func:`bezier`.
 
     ``points`` (K, d) is the sampled curve from the first waypoint to the last (the waypoint
-    polyline itself when ``status == "polyline"``); ``joints`` (J, d) the points it passes
+    polyline itself when ``outcome == "polyline"``); ``joints`` (J, d) the points it passes
     through (the waypoints, repeated ones merged, plus midpoints the repair inserted);
     ``controls`` (P, degree + 1, d) the control points of each piece and ``durations`` (P,) each
     piece's chord length, its parameter span (dp/dt = degree (P_1 - P_0) / duration at a piece's
-    start). ``status``: ``"smooth"`` (first fit clear), ``"repaired"``, or ``"polyline"``
-    (fallback). ``collision_free`` tells whether consecutive ``points`` pass ``line_of_sight``."""
+    start). ``outcome``: ``"smooth"`` (first fit clear), ``"repaired"``, or ``"polyline"``
+    (fallback). ``collision_free`` tells whether consecutive ``points`` pass ``line_of_sight``:
+    the samples and the segments between them are checked, not the curve itself, which lies
+    within ``max_chord_deviation`` (cells) of those segments."""
 
-    status: str
+    outcome: str
     points: np.ndarray = field(repr=False)
     joints: np.ndarray = field(repr=False)
     controls: np.ndarray = field(repr=False)
@@ -297,6 +335,7 @@ class BezierResult:
     inserted: int
     collision_free: bool
     length: float
+    max_chord_deviation: float
 
     @property
     def turning_angle_deg(self) -> float:
@@ -321,21 +360,18 @@ def bezier(
     polygon; consecutive samples are checked with :func:`uavplan.line_of_sight`. A colliding
     piece has its joints' tensions halved twice, then its chord's midpoint inserted as a joint,
     and the curve is refitted, up to ``max_rounds`` (at most 1000) times; after that the waypoint polyline is
-    returned with ``status="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12)."""
-    arr = np.asarray(waypoints, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] not in (2, 3):
-        raise ValueError(f"waypoints: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
+    returned with ``outcome="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12)."""
     raw = _core.bezier(
         grid,
-        np.ascontiguousarray(arr),
+        as_points("waypoints", waypoints),
         degree=integer("degree", degree, 0),
         spacing=real("spacing", spacing),
         corner_cutting=flag("corner_cutting", corner_cutting),
         max_rounds=integer("max_rounds", max_rounds, 0),
     )
-    status, points, joints, controls, durations, rounds, inserted, clear, length = raw
+    outcome, points, joints, controls, durations, rounds, inserted, clear, length, deviation = raw
     return BezierResult(
-        status, frozen(points), frozen(joints), frozen(controls), frozen(durations), rounds, inserted, clear, length
+        outcome, frozen(points), frozen(joints), frozen(controls), frozen(durations), rounds, inserted, clear, length, deviation
     )
 
 
@@ -345,28 +381,23 @@ PlannerResult = Union[PlanResult, TreeResult, ColonyResult]
 
 
 @dataclass(frozen=True)
-class Plan3D(_Outcome):
+class Plan3D(_ReturnRate, Result):
     """One planner run through the shared pipeline: plan, prune, smooth.
 
     ``raw_path`` is the planner's path as float64 (N, d); ``waypoints`` its Floyd-pruned form;
     ``path`` the final path (the Bezier samples when smoothed, else the waypoints); ``length``
     and ``turning_angle_deg`` are of ``path``, NaN when nothing was found. ``smoothing`` is the
-    Bezier status, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
+    Bezier outcome, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
     pruning and smoothing wall time. ``seed`` is None for A*. ``work`` counts expansions (A*),
     samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result."""
 
     method: str
-    status: str
     raw_path: np.ndarray = field(repr=False)
     raw_length: float
     waypoints: np.ndarray = field(repr=False)
-    path: np.ndarray = field(repr=False)
-    length: float
-    turning_angle_deg: float
     smoothing: str
     examined: int
     accepted: int
-    elapsed_s: float
     post_s: float
     seed: int | None
     work: int
@@ -393,7 +424,7 @@ def _smooth(g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, 
     if not smooth or len(waypoints) == 0:
         return waypoints, "off"
     b = bezier(g, waypoints, degree=degree, spacing=spacing, corner_cutting=corner_cutting)
-    return b.points, b.status
+    return b.points, b.outcome
 
 
 def plan_3d(
@@ -447,7 +478,7 @@ def plan_3d(
 
 
 @dataclass(frozen=True)
-class MissionResult(_Outcome):
+class MissionResult(_ReturnRate, Result):
     """A multi-waypoint mission: one :class:`Plan3D` per leg (planned and pruned, not smoothed),
     the stitched ``waypoints`` and the final ``path`` (the whole route smoothed once, passing
     through every mission waypoint). ``status`` is "found" when every leg was; ``length`` and
@@ -455,16 +486,11 @@ class MissionResult(_Outcome):
     legs. Leg i used seed ``seed + i`` (RRT, ACO)."""
 
     method: str
-    status: str
     legs: tuple[Plan3D, ...] = field(repr=False)
     waypoints: np.ndarray = field(repr=False)
-    path: np.ndarray = field(repr=False)
-    length: float
-    turning_angle_deg: float
     smoothing: str
     examined: int
     accepted: int
-    elapsed_s: float
     post_s: float
     seed: int | None
 

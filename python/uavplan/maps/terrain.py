@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
-from ._core import OccupancyGrid
+from .. import _core
+from .._core import OccupancyGrid
 
 __all__ = [
     "MAPS",

@@ -18,24 +18,18 @@ from __future__ import annotations
 
 import math
 import numbers
-import os
-import sys
-import time
-from collections.abc import Iterable, Sequence
-from typing import Optional, Union
+from collections.abc import Mapping, Sequence
+from concurrent.futures import Executor
+from pathlib import Path
+from typing import Optional
 
 import numpy as np
 
-from .experiments import Table, report_directory, report_names
-from .fusion import (
-    FusionConfig,
-    FusionResult,
-    random_scenarios,
-    run_fusion,
-    run_fusion_many,
-)
-from .methods import MethodResult, improved_2d
-from .paper_maps import PAPER_KINDS, PAPER_SIZES, paper_2d
+from ..maps.blocks import PAPER_KINDS, PAPER_SIZES, paper_2d
+from ..methods.fusion import FusionConfig, FusionResult, random_scenarios, run_fusion, run_fusion_many
+from ..methods.improved_astar_2d import MethodResult, improved_2d
+from .claims import Claim, decide
+from .table import Output, Report, Settings, Size, Table, percent, run_all
 
 __all__ = [
     "FIELD_VARIANTS",
@@ -46,7 +40,6 @@ __all__ = [
     "apf_comparison",
     "claims",
     "comparison",
-    "reproduce_tables",
     "statistics",
     "table4",
     "table5",
@@ -90,23 +83,20 @@ FIELD_VARIANTS = (
     ("Improved APF, literal (w = 1)", {"field": "improved", "repulsion_width": 1.0}),
 )
 
-# Names :func:`reproduce_tables` accepts, in report order.
-REPORTS = ("4", "5", "6", "7", "claims", "fusion_stats", "apf")
-
 _TABLE4 = (
     (
         "Build the grid map and initialize the start and goal positions.",
-        "uavplan.fusion.run_fusion(grid, start, goal, obstacles, config): the grid becomes an OccupancyGrid once",
+        "uavplan.methods.fusion.run_fusion(grid, start, goal, obstacles, config): the grid becomes an OccupancyGrid once",
         "Start and goal are free cells; moving obstacles are MovingObstacle scripts (bounce or loop), seeded by random_obstacles.",
     ),
     (
         "Run the improved A* to obtain a global path.",
-        "Rust field::fusion::plan_global -> search::astar with Weighting::DistanceRatio (uavplan.fusion.global_plan)",
+        "Rust field::fusion::plan_global -> search::astar with Weighting::DistanceRatio (uavplan.methods.fusion.global_plan)",
         "f = g + w(n)(1 + r/R) h, Euclidean h, 8 neighbours, no corner cutting; w(n) of method 1.",
     ),
     (
         "Apply polyline optimization to smooth the global path.",
-        "Rust path::polyline::polyline_optimise (uavplan.fusion.polyline_optimise / polyline_stages)",
+        "Rust path::polyline::polyline_optimise (uavplan.methods.fusion.polyline_optimise / polyline_stages)",
         "Stage 1 drops nodes within d of the last kept node, stage 2 pushes nodes toward clearance c, stage 3 repeats stage 1 from the goal.",
     ),
     (
@@ -116,7 +106,7 @@ _TABLE4 = (
     ),
     (
         "If the distance is below the safety threshold, switch to the improved APF to compute attractive and repulsive forces.",
-        "Rust Sim::field_motion -> potential::FieldParams::evaluate (uavplan.fusion.apf_field)",
+        "Rust Sim::field_motion -> potential::FieldParams::evaluate (uavplan.methods.fusion.apf_field)",
         "Attraction to a look-ahead point on the path (kept within 1/alpha), repulsion from the nearest blocked cell and every disc within p0.",
     ),
     (
@@ -127,7 +117,7 @@ _TABLE4 = (
     (
         "If the goal is reached, stop; otherwise, return to step 4.",
         "Rust Sim::run",
-        "Stops at the goal (status 'reached') or after max_iterations (status 'iteration_limit').",
+        "Stops at the goal (status 'found') or after max_iterations (status 'budget_exhausted').",
     ),
 )
 
@@ -185,12 +175,13 @@ def comparison(
 ) -> tuple[Table, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
     """Table 6 (``kind="simple"``) or 7 (``"complex"``) and the runs behind it, one
     ``(label, grid, improved_trajectory, fusion_result)`` per map, for
-    :func:`uavplan.fusion_plot.maps_figure`. ``obstacle_scenarios`` seeded moving-obstacle
+    :func:`uavplan.plot.method2.maps_figure`. ``obstacle_scenarios`` seeded moving-obstacle
     scenarios per map add a row of means (0: none)."""
     if kind not in PAPER_KINDS:
         raise ValueError(f"kind: expected 'simple' or 'complex', got {kind!r}")
     number, paper = (6, PAPER_TABLE6) if kind == "simple" else (7, PAPER_TABLE7)
-    return _comparison(number, kind, paper, obstacle_scenarios, config)
+    output, runs = _comparison(number, kind, paper, obstacle_scenarios, config)
+    return output.tables[0][1], runs
 
 
 def claims(*, config: FusionConfig = FusionConfig()) -> Table:
@@ -198,33 +189,46 @@ def claims(*, config: FusionConfig = FusionConfig()) -> Table:
     shorter (by up to 8.67 %) and takes fewer iterations (by up to 60.49 %) than the improved
     A*'s. Iterations are compared as the paper's tables do (fusion steps against A*
     expansions) and, like for like, as A* expansions of both searches."""
-    pairs = []
+    return _claims(config)[0]
+
+
+def _claims(config: FusionConfig) -> tuple[Table, tuple[Claim, ...]]:
+    pairs = {}
     for kind in PAPER_KINDS:
         for size in PAPER_SIZES:
             grid, start, goal = paper_2d(size, kind)
-            pairs.append((improved_2d(grid, start, goal), run_fusion(grid, start, goal, config=config)))
-    length = [100.0 * (f.path_length - i.final.length) / i.final.length for i, f in pairs]
-    steps = [100.0 * (f.iterations - i.final.expanded) / i.final.expanded for i, f in pairs]
-    search = [100.0 * (f.plan.expanded - i.final.expanded) / i.final.expanded for i, f in pairs]
+            pairs[f"{size}x{size} {kind}"] = (improved_2d(grid, start, goal), run_fusion(grid, start, goal, config=config))
+    changes = {
+        "length": {m: percent(f.length, i.final.length) for m, (i, f) in pairs.items()},
+        "iterations": {m: percent(f.iterations, i.final.expanded) for m, (i, f) in pairs.items()},
+        "expansions": {m: percent(f.plan.expanded, i.final.expanded) for m, (i, f) in pairs.items()},
+    }
     rows = []
-    for label, paper, values in (
-        ("Fusion path shorter than improved A*", -PAPER_CLAIMS["length"], length),
-        ("Fusion iterations (steps) fewer than improved A* iterations (expansions)", -PAPER_CLAIMS["iterations"], steps),
-        ("Like for like: fusion A* expansions fewer than improved A* expansions", None, search),
+    decided = []
+    for key, label, paper in (
+        ("length", "Fusion path shorter than improved A*", -PAPER_CLAIMS["length"]),
+        ("iterations", "Fusion iterations (steps) fewer than improved A* iterations (expansions)", -PAPER_CLAIMS["iterations"]),
+        ("expansions", "Like for like: fusion A* expansions fewer than improved A* expansions", None),
     ):
-        better = sum(v < 0 for v in values)
-        best = min(values)
-        rows.append(
-            (
-                label,
-                paper,
-                best,
-                float(np.mean(values)),
-                f"{better}/{len(values)}",
-                better == len(values) and (paper is None or best <= paper),
+        values = changes[key]
+        better = sum(v < 0 for v in values.values())
+        best = min(values.values())
+        reaches = paper is None or best <= paper
+        rows.append((label, paper, best, float(np.mean(list(values.values()))), f"{better}/{len(values)}", better == len(values) and reaches))
+        decided.append(
+            decide(
+                f"m2.claims.{key}",
+                "claims",
+                label if paper is None else f"{label} (by up to {-paper:g}%)",
+                "Tables 6-7" if paper is None else f"up to {-paper:g}% on Tables 6-7",
+                {m: v < 0 for m, v in values.items()},
+                figures={"best_change_pct": best, "mean_change_pct": float(np.mean(list(values.values()))), "per_map_change_pct": values},
+                reaches_paper=reaches,
+                detail=f"best change {best:+.1f}%",
+                headline=key != "expansions",
             )
         )
-    return Table(
+    table = Table(
         title="Claims of Tables 6 and 7: fusion against improved A* on our eight maps",
         columns=("Claim", "Paper: best change %", "Ours: best change %", "Ours: mean change %", "Maps where the fusion is better", "Holds"),
         rows=tuple(rows),
@@ -232,9 +236,10 @@ def claims(*, config: FusionConfig = FusionConfig()) -> Table:
             "Change: (fusion - improved A*) / improved A*, negative = a reduction; best = the most negative over the eight maps "
             "(the paper: 'up to 8.67 % shorter', 'up to 60.49 % fewer iterations').",
             "Holds: the fusion is better on all eight maps and (where the paper gives a figure) its best change reaches the paper's.",
-            "Maps: uavplan.paper_maps.paper_2d for sizes 20-50, simple and complex; no moving obstacle (as in the paper's tables).",
+            "Maps: uavplan.maps.paper_2d for sizes 20-50, simple and complex; no moving obstacle (as in the paper's tables).",
         ),
     )
+    return table, tuple(decided)
 
 
 def statistics(
@@ -245,23 +250,52 @@ def statistics(
     kinds: Sequence[str] = PAPER_KINDS,
     config: FusionConfig = FusionConfig(),
     progress: bool = False,
+    executor: Optional[Executor] = None,
 ) -> Table:
     """Beyond the paper: the fusion among moving obstacles. On every paper map, ``scenarios``
-    seeded scenarios of max(2, size // 10) random obstacles (:func:`uavplan.fusion.random_scenarios`,
+    seeded scenarios of max(2, size // 10) random obstacles (:func:`uavplan.methods.fusion.random_scenarios`,
     seed ``seed``); per map and over all: success rate, collisions, clearances, time to goal, the
-    extra length over the static flight, field activations and escapes."""
-    runs = _scenario_runs(scenarios, seed, sizes, kinds, {"": config}, progress)
+    extra length over the static flight, field activations and escapes. Maps run on
+    ``executor`` (any ``concurrent.futures.Executor``; default a local process pool)."""
+    return _statistics(Settings(seed=seed, progress=progress, executor=executor), scenarios, sizes, kinds, config)[0]
+
+
+def _statistics(
+    settings: Settings, scenarios: int, sizes: Sequence[int], kinds: Sequence[str], config: FusionConfig
+) -> tuple[Table, tuple[Claim, ...]]:
+    seed = settings.seed
+    runs = _scenario_runs(scenarios, settings, sizes, kinds, {"": config})
     rows = []
-    groups = [(f"{size}×{size}", kind, runs[size, kind][""]) for kind in kinds for size in sizes]
+    groups = [(Size(size, size), kind, runs[size, kind][""]) for kind in kinds for size in sizes]
     groups.append(("all", "all", [r for per in runs.values() for r in per[""]]))
     for label, kind, results in groups:
         rows.append((label, kind, *_summary(results)))
-    return Table(
+    table = Table(
         title="Statistics: the fusion among seeded moving obstacles",
         columns=("Map size", "Kind", "Runs", "Obstacles", *_SUMMARY),
         rows=tuple(rows),
         notes=_scenario_notes(scenarios, seed, config),
     )
+    flights = [r for per in runs.values() for r, _ in per[""]]
+    safe = decide(
+        "m2.stats.no_collision",
+        "fusion_stats",
+        "The fusion flies around moving obstacles without collision, when their future motion is known over the "
+        f"{config.prediction_horizon:g} s prediction horizon (seeded discs crossing the path; no sensing noise, no "
+        "obstacle that changes course unpredictably, no vehicle dynamics)",
+        "Section 3.3: the UAV avoids the dynamic obstacles",
+        {f"{size}x{size} {kind}": all(r.collisions == 0 for r, _ in runs[size, kind][""]) for kind in kinds for size in sizes},
+        figures={
+            "flights": len(flights),
+            "collisions": int(sum(r.collisions for r in flights)),
+            "reached": int(sum(r.found for r in flights)),
+            "min_clearance_to_obstacles": float(min(r.min_clearance for r in flights)),
+        },
+        detail=f"{sum(r.collisions for r in flights)} collisions in {len(flights)} flights, "
+        f"{sum(r.found for r in flights)} reached the goal",
+        headline=True,
+    )
+    return table, (safe,)
 
 
 def apf_comparison(
@@ -272,13 +306,14 @@ def apf_comparison(
     kinds: Sequence[str] = PAPER_KINDS,
     config: FusionConfig = FusionConfig(),
     progress: bool = False,
+    executor: Optional[Executor] = None,
 ) -> Table:
     """Beyond the paper: the traditional, the improved and the literally transcribed improved
     potential field (:data:`FIELD_VARIANTS`) on the same scenarios as :func:`statistics`. Per
     field over all maps: success, collisions, local minima, oscillation, escapes, clearance, time
     and extra length."""
     variants = {label: config.replace(**changes) for label, changes in FIELD_VARIANTS}
-    runs = _scenario_runs(scenarios, seed, sizes, kinds, variants, progress)
+    runs = _scenario_runs(scenarios, Settings(seed=seed, progress=progress, executor=executor), sizes, kinds, variants)
     rows = []
     for label in variants:
         paired = [run for per in runs.values() for run in per[label]]
@@ -289,7 +324,7 @@ def apf_comparison(
             (
                 label,
                 n,
-                sum(r.reached for r in results) / n,
+                sum(r.found for r in results) / n,
                 sum(r.collisions for r in results),
                 float(np.mean(counts["local_minima"] > 0)),
                 float(np.mean(counts["local_minima"])),
@@ -333,56 +368,18 @@ def apf_comparison(
     )
 
 
-def reproduce_tables(
-    tables: Iterable[Union[str, int]], out: Optional[Union[str, os.PathLike]] = None, progress: bool = True
-) -> str:
-    """The requested method-2 reports as markdown: table numbers 4 to 7 (str or int), "claims"
-    (:func:`claims`), "fusion_stats" (:func:`statistics`) and "apf" (:func:`apf_comparison`), in
-    the order given. With ``out`` (a directory, created if missing) also writes one CSV per
-    report (``table4.csv`` .. ``table7.csv``, ``fusion_claims.csv``, ``fusion_statistics.csv``,
-    ``apf_comparison.csv``) and the figures ``table6_fusion_maps_simple.png`` and
-    ``table7_fusion_maps_complex.png`` (every map with both paths)."""
-    names = report_names(tables, REPORTS, "method-2")
-    directory = report_directory(out)
-    parts = []
-    for name in names:
-        _note(progress, f"method 2: report {name}")
-        runs: list = []
-        if name == "4":
-            table, stem = table4(), "table4"
-        elif name == "5":
-            table, stem = table5(), "table5"
-        elif name in ("6", "7"):
-            table, runs = comparison("simple" if name == "6" else "complex")
-            stem = f"table{name}"
-        elif name == "claims":
-            table, stem = claims(), "fusion_claims"
-        elif name == "fusion_stats":
-            table, stem = statistics(progress=progress), "fusion_statistics"
-        else:
-            table, stem = apf_comparison(progress=progress), "apf_comparison"
-        parts.append(table.to_markdown())
-        if directory is not None:
-            table.to_csv(directory / f"{stem}.csv")
-            if runs:
-                from . import fusion_plot
-
-                kind = "simple" if name == "6" else "complex"
-                figure = fusion_plot.maps_figure(runs, title=f"Table {name}: improved A* and fusion on the {kind} maps")
-                figure.savefig(directory / f"table{name}_fusion_maps_{kind}.png", dpi=120)
-    return "\n\n".join(parts) + "\n"
-
-
 # --- Tables 6 and 7 -------------------------------------------------------------------------
 
 
 def _comparison(
-    number: int, kind: str, paper: tuple, obstacle_scenarios: int, config: FusionConfig
-) -> tuple[Table, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
-    """Table ``number`` on the ``kind`` maps, and the runs behind it (for figures)."""
+    number: int, kind: str, paper: tuple, obstacle_scenarios: int, config: FusionConfig, seed: int = 0
+) -> tuple[Output, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
+    """Table ``number`` on the ``kind`` maps and its fusion-vs-improved changes, and the runs
+    behind them (for figures)."""
     if isinstance(obstacle_scenarios, bool) or not isinstance(obstacle_scenarios, numbers.Integral) or obstacle_scenarios < 0:
         raise ValueError(f"obstacle_scenarios: expected an integer >= 0, got {obstacle_scenarios!r}")
     rows: list[tuple] = []
+    changes: list[tuple] = []
     runs = []
     remarks = []
     for size, paper_improved, paper_fusion in paper:
@@ -390,33 +387,31 @@ def _comparison(
         improved: MethodResult = improved_2d(grid, start, goal)
         fusion = run_fusion(grid, start, goal, config=config)
         label = f"{size}×{size}"
-        runs.append((f"{label} {kind}", grid, improved.trajectory, fusion))
+        cell = Size(size, size)
+        runs.append((f"{label} {kind}", grid, improved.path, fusion))
         ours_i = (improved.final.length, improved.final.expanded)
-        ours_f = (fusion.path_length, fusion.iterations)
-        rows.append(_row(label, "Improved A* (method 1)", ours_i, paper_improved, improved.final.expanded))
-        rows.append(_row(label, "Fusion", ours_f, paper_fusion, fusion.plan.expanded))
-        rows.append(
+        ours_f = (fusion.length, fusion.iterations)
+        rows.append(_row(cell, "Improved A* (method 1)", ours_i, paper_improved, improved.final.expanded))
+        rows.append(_row(cell, "Fusion", ours_f, paper_fusion, fusion.plan.expanded))
+        changes.append(
             (
-                label,
-                "Fusion vs improved A* %",
-                _percent(ours_f[0], ours_i[0]),
-                _percent(paper_fusion[0], paper_improved[0]),
-                None,
-                _percent(ours_f[1], ours_i[1]),
-                _percent(paper_fusion[1], paper_improved[1]),
-                None,
-                _percent(fusion.plan.expanded, improved.final.expanded),
+                cell,
+                percent(ours_f[0], ours_i[0]),
+                percent(paper_fusion[0], paper_improved[0]),
+                percent(ours_f[1], ours_i[1]),
+                percent(paper_fusion[1], paper_improved[1]),
+                percent(fusion.plan.expanded, improved.final.expanded),
             )
         )
         if obstacle_scenarios:
-            scen, seeds = random_scenarios(grid, start, goal, obstacle_scenarios, max(2, size // 10), 0, config=config)
+            scen, seeds = random_scenarios(grid, start, goal, obstacle_scenarios, max(2, size // 10), seed, config=config)
             moving = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
-            reached = [r for r in moving if r.reached]
+            reached = [r for r in moving if r.found]
             rows.append(
                 (
-                    label,
+                    cell,
                     f"Fusion, moving obstacles (mean of {len(reached)}/{len(moving)} reached)",
-                    _mean_finite([r.path_length for r in reached]),
+                    _mean_finite([r.length for r in reached]),
                     None,
                     None,
                     _mean_finite([r.iterations for r in reached]),
@@ -428,7 +423,7 @@ def _comparison(
             collided = sum(r.collisions for r in moving)
             if collided:
                 remarks.append(f"{label}: {collided} collision(s) among the moving-obstacle scenarios")
-        if fusion.status != "reached":
+        if not fusion.found:
             remarks.append(f"{label}: the static fusion flight ended with status {fusion.status}")
         if improved.fallback_used:
             remarks.append(f"{label}: method 1's five-direction search failed; its full neighbourhood was searched too")
@@ -444,38 +439,56 @@ def _comparison(
         "A* expansions (ours)",
     )
     notes = (
-        f"Maps: uavplan.paper_maps.paper_2d(size, {kind!r}), start (0, 0), goal (size-1, size-1); our own maps (the paper's are "
+        f"Maps: uavplan.maps.paper_2d(size, {kind!r}), start (0, 0), goal (size-1, size-1); our own maps (the paper's are "
         "not published), so ours and the paper's columns compare different maps.",
         "Improved A*: method 1 (uavplan.methods.improved_2d): length of its B-spline trajectory; iterations = its A* expansions.",
         "Fusion: this method on the same static map (no moving obstacle): length of the flown trajectory; iterations = simulation "
         "steps of at most l = 0.2 (about length / 0.2, as the paper's fusion iterations are). A* expansions: of the fusion's own "
         "search f = g + w(n)(1 + r/R) h (like for like with method 1's expansions).",
-        f"'Fusion, moving obstacles': {obstacle_scenarios} seeded scenarios of max(2, size // 10) obstacles (seed 0); "
+        f"'Fusion, moving obstacles': {obstacle_scenarios} seeded scenarios of max(2, size // 10) obstacles (seed {seed}); "
         "means over the flights that reached the goal; beyond the paper.",
-        "Δ vs paper: (ours - paper) / paper. 'Fusion vs improved A* %': (fusion - improved) / improved, ours in the '(ours)' columns, "
-        "the paper's in the '(paper)' columns; the A* expansions column compares the two searches.",
+        "Δ vs paper: (ours - paper) / paper. The fusion-vs-improved changes are in their own table.",
         *remarks,
     )
     title = f"Table {number}: improved A* vs fusion on the {kind} maps"
-    return Table(title=title, columns=columns, rows=tuple(rows), notes=notes), runs
+    table = Table(title=title, columns=columns, rows=tuple(rows), notes=notes)
+    change_table = Table(
+        title=f"Table {number}, fusion vs improved A*: (fusion - improved) / improved in %",
+        columns=(
+            "Map size",
+            "Length change % (ours)",
+            "Length change % (paper)",
+            "Iterations change % (ours)",
+            "Iterations change % (paper)",
+            "A* expansions change % (ours)",
+        ),
+        rows=tuple(changes),
+        notes=("Negative = the fusion needs less. Iterations: fusion steps against method 1's expansions, as the paper's tables; "
+               "A* expansions: the two searches like for like.",),
+    )
+
+    def figures(directory: Path) -> list[Path]:
+        from ..plot import method2 as plot
+
+        path = directory / f"table{number}_fusion_maps_{kind}.png"
+        plot.maps_figure(runs, title=f"Table {number}: improved A* and fusion on the {kind} maps").savefig(path, dpi=120)
+        return [path]
+
+    return Output(((f"table{number}", table), (f"table{number}_change", change_table)), (), figures), runs
 
 
-def _row(label: str, algorithm: str, ours: tuple, paper: tuple, expansions: int) -> tuple:
+def _row(label: Size, algorithm: str, ours: tuple, paper: tuple, expansions: int) -> tuple:
     return (
         label,
         algorithm,
         float(ours[0]),
         paper[0],
-        _percent(ours[0], paper[0]),
+        percent(ours[0], paper[0]),
         int(ours[1]),
         paper[1],
-        _percent(ours[1], paper[1]),
+        percent(ours[1], paper[1]),
         int(expansions),
     )
-
-
-def _percent(value: float, reference: float) -> float:
-    return 100.0 * (value - reference) / reference if reference else math.nan
 
 
 # --- Moving-obstacle studies ----------------------------------------------------------------
@@ -495,40 +508,37 @@ _SUMMARY = (
 
 
 def _scenario_runs(
-    scenarios: int,
-    seed: int,
-    sizes: Sequence[int],
-    kinds: Sequence[str],
-    variants: dict[str, FusionConfig],
-    progress: bool,
+    scenarios: int, settings: Settings, sizes: Sequence[int], kinds: Sequence[str], variants: Mapping[str, FusionConfig]
 ) -> dict[tuple[int, str], dict[str, list[tuple[FusionResult, float]]]]:
-    """Every paper map's seeded scenarios flown with every config of ``variants``; each result
-    comes with the length of that map's flight without obstacles (same config)."""
+    """Every paper map's seeded scenarios flown with every config of ``variants``, one map per
+    task on ``settings.executor``; each result comes with the length of that map's flight
+    without obstacles (same config)."""
     if isinstance(scenarios, bool) or not isinstance(scenarios, numbers.Integral) or scenarios < 1:
         raise ValueError(f"scenarios: expected a positive integer, got {scenarios!r}")
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
-        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
-    out: dict[tuple[int, str], dict[str, list[tuple[FusionResult, float]]]] = {}
-    clock = time.perf_counter()
-    for kind in kinds:
-        for size in sizes:
-            grid, start, goal = paper_2d(size, kind)
-            base = next(iter(variants.values()))
-            scen, seeds = random_scenarios(grid, start, goal, scenarios, max(2, size // 10), seed, config=base)
-            per = {}
-            for label, config in variants.items():
-                static = run_fusion(grid, start, goal, config=config).path_length
-                results = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
-                per[label] = [(r, static) for r in results]
-            out[size, kind] = per
-            _note(progress, f"  {size}×{size} {kind}: {len(scen)} scenarios × {len(variants)} field(s), {time.perf_counter() - clock:.1f} s")
-    return out
+    keys = [(size, kind) for kind in kinds for size in sizes]
+    tasks = [(size, kind, scenarios, settings.seed, dict(variants)) for size, kind in keys]
+    return dict(zip(keys, run_all(_map_flights, tasks, settings, "method 2 scenarios", unit="maps")))
+
+
+def _map_flights(
+    size: int, kind: str, scenarios: int, seed: int, variants: Mapping[str, FusionConfig]
+) -> dict[str, list[tuple[FusionResult, float]]]:
+    """One map's scenarios flown with every config (run in a worker; plain arguments)."""
+    grid, start, goal = paper_2d(size, kind)
+    base = next(iter(variants.values()))
+    scen, seeds = random_scenarios(grid, start, goal, scenarios, max(2, size // 10), seed, config=base)
+    per = {}
+    for label, config in variants.items():
+        static = run_fusion(grid, start, goal, config=config).length
+        results = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
+        per[label] = [(r, static) for r in results]
+    return per
 
 
 def _extra(run: tuple[FusionResult, float]) -> float:
     """Extra length (%) of a reached flight over the same map's flight without obstacles."""
     r, static = run
-    return 100.0 * (r.path_length - static) / static if r.reached and static > 0 else math.nan
+    return 100.0 * (r.length - static) / static if r.found and static > 0 else math.nan
 
 
 def _mean_finite(values: Sequence[float]) -> float:
@@ -539,11 +549,11 @@ def _mean_finite(values: Sequence[float]) -> float:
 def _summary(runs: Sequence[tuple[FusionResult, float]]) -> tuple:
     results = [r for r, _ in runs]
     n = len(results)
-    times = [r.time_to_goal for r in results if r.reached]
+    times = [r.time_to_goal for r in results if r.found]
     return (
         n,
         int(np.mean([len(r.obstacles) for r in results])) if n else 0,
-        sum(r.reached for r in results) / n if n else math.nan,
+        sum(r.found for r in results) / n if n else math.nan,
         sum(r.collisions for r in results),
         _mean_finite([r.min_clearance for r in results]),
         float(min((r.min_clearance for r in results), default=math.nan)),
@@ -558,8 +568,8 @@ def _summary(runs: Sequence[tuple[FusionResult, float]]) -> tuple:
 
 def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[str, ...]:
     return (
-        f"Maps: the eight paper maps (uavplan.paper_maps.paper_2d); {scenarios} scenarios per map of max(2, size // 10) moving "
-        f"obstacles from uavplan.fusion.random_scenarios (seed {seed}): discs of radius 0.4-0.8 at 0.2-0.6 cells/s crossing the "
+        f"Maps: the eight paper maps (uavplan.maps.paper_2d); {scenarios} scenarios per map of max(2, size // 10) moving "
+        f"obstacles from uavplan.methods.fusion.random_scenarios (seed {seed}): discs of radius 0.4-0.8 at 0.2-0.6 cells/s crossing the "
         "optimised path, alternately bouncing (constant velocity, reflected at the map border, flying over blocks) and looping "
         "(3-4 waypoints around a path point, in free space).",
         f"UAV: {config.speed:g} cells/s, step {config.step:g}, at most {config.max_iterations} iterations; time to goal in seconds "
@@ -570,7 +580,39 @@ def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[st
     )
 
 
-def _note(enabled: bool, message: str) -> None:
-    if enabled:
-        sys.stderr.write(message + "\n")
-        sys.stderr.flush()
+# --- Reports --------------------------------------------------------------------------------
+
+
+def _scenarios(settings: Settings, full: int) -> int:
+    return 2 if settings.quick else full
+
+
+def _report_comparison(number: int, settings: Settings) -> Output:
+    kind, paper = ("simple", PAPER_TABLE6) if number == 6 else ("complex", PAPER_TABLE7)
+    return _comparison(number, kind, paper, _scenarios(settings, 20), FusionConfig(), settings.seed)[0]
+
+
+def _report_claims(settings: Settings, cache: dict) -> Output:
+    table, decided = _claims(FusionConfig())
+    return Output((("fusion_claims", table),), decided)
+
+
+def _report_statistics(settings: Settings, cache: dict) -> Output:
+    table, decided = _statistics(settings, _scenarios(settings, 30), PAPER_SIZES, PAPER_KINDS, FusionConfig())
+    return Output((("fusion_statistics", table),), decided)
+
+
+def _report_apf(settings: Settings, cache: dict) -> Output:
+    table = apf_comparison(scenarios=_scenarios(settings, 30), seed=settings.seed, executor=settings.executor, progress=settings.progress)
+    return Output((("apf_comparison", table),))
+
+
+REPORTS = (
+    Report("4", "Table 4: the fusion's steps", 2, lambda s, c: Output((("table4", table4()),))),
+    Report("5", "Table 5: the fusion's parameters", 2, lambda s, c: Output((("table5", table5()),))),
+    Report("6", "Table 6: improved A* vs fusion, simple maps", 2, lambda s, c: _report_comparison(6, s)),
+    Report("7", "Table 7: improved A* vs fusion, complex maps", 2, lambda s, c: _report_comparison(7, s)),
+    Report("claims", "The claims of Tables 6 and 7", 2, _report_claims),
+    Report("fusion_stats", "The fusion among seeded moving obstacles", 2, _report_statistics),
+    Report("apf", "Traditional vs improved potential field", 2, _report_apf),
+)

@@ -12,9 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .paper_maps import paper_2d, random_2d
 
-__all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir", "paper_2d", "random_2d"]
+__all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir"]
 
 # Terrain characters of the .map format; '@', 'O' (out of bounds), 'T' (trees) and 'W' (water,
 # not enterable from ordinary terrain) are blocked, '.', 'G' and 'S' (swamp) are free.

@@ -13,7 +13,7 @@ import numbers
 
 import numpy as np
 
-from .planning import astar, line_of_sight
+from ..search import astar, line_of_sight
 
 __all__ = ["PAPER_KINDS", "PAPER_SIZES", "paper_2d", "random_2d"]
 

@@ -1,0 +1,250 @@
+"""The runner behind ``uavplan reproduce``: every report of the three methods, each printed and
+written as soon as it is computed; a failing report is named and the others still run; reports
+that need data a user may not have are skipped with the reason and the way to enable them.
+
+With an output directory, each report's CSV files and figures go there as it finishes, and
+``summary.md`` (every table printed, with its verdict lines and times) and ``claims.json`` (every
+claim decided, with its figures, and the run's record) are rewritten after every report, so that
+nothing computed is lost if a later report fails or the run is interrupted.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import time
+import traceback
+from collections.abc import Iterable
+from concurrent.futures import Executor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Literal, Optional, Union
+
+from . import method1, method2, method3
+from .claims import Claim
+from .table import Report, Settings, report_directory
+
+__all__ = ["REPORTS", "ReportRun", "Reproduction", "reproduce"]
+
+# Every report, in the order "all" runs them: the paper's tables 1-11 first, then the studies
+# beyond the paper, method by method.
+_ALL = method1.REPORTS + method2.REPORTS + method3.REPORTS
+REPORTS: tuple[Report, ...] = tuple(r for r in _ALL if r.name.isdigit()) + tuple(r for r in _ALL if not r.name.isdigit())
+
+
+@dataclass(frozen=True)
+class ReportRun:
+    """How one report went: ``status`` "done", "skipped" (``message`` says why and how to
+    enable it) or "failed" (``message`` holds the error); its markdown (tables and verdict
+    lines), the claims it decided, the files it wrote and its wall time."""
+
+    name: str
+    title: str
+    status: Literal["done", "skipped", "failed"]
+    seconds: float
+    markdown: str = ""
+    claims: tuple[Claim, ...] = ()
+    files: tuple[str, ...] = ()
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class Reproduction:
+    """Everything one run of :func:`reproduce` produced; ``str()`` of it is the markdown."""
+
+    reports: tuple[ReportRun, ...]
+    settings: Settings = field(repr=False)
+    seconds: float
+
+    @property
+    def markdown(self) -> str:
+        return "\n\n".join(r.markdown for r in self.reports if r.markdown) + "\n"
+
+    @property
+    def claims(self) -> tuple[Claim, ...]:
+        return tuple(c for r in self.reports for c in r.claims)
+
+    @property
+    def failed(self) -> tuple[ReportRun, ...]:
+        return tuple(r for r in self.reports if r.status == "failed")
+
+    @property
+    def skipped(self) -> tuple[ReportRun, ...]:
+        return tuple(r for r in self.reports if r.status == "skipped")
+
+    @property
+    def ok(self) -> bool:
+        return not self.failed
+
+    def __str__(self) -> str:
+        return self.markdown
+
+    def record(self, command: str = "uavplan reproduce") -> dict[str, Any]:
+        """The ``claims.json`` record: the run (command, seed, quick, machine, times), each
+        claim with its verdict and figures, and what was skipped or failed."""
+        return {
+            "uavplan": _version(),
+            "seed": self.settings.seed,
+            "quick": self.settings.quick,
+            "run": {
+                "command": command,
+                "seconds": round(self.seconds, 1),
+                "machine": machine(),
+                "report_seconds": {r.name: round(r.seconds, 1) for r in self.reports},
+            },
+            "claims": [c.to_json() for c in self.claims],
+            "skipped": [{"report": r.name, "reason": r.message} for r in self.skipped],
+            "failed": [{"report": r.name, "error": r.message.strip().splitlines()[-1]} for r in self.failed],
+        }
+
+
+def reproduce(
+    tables: Iterable[Union[str, int]] = ("all",),
+    out: Optional[Union[str, os.PathLike]] = None,
+    *,
+    quick: bool = False,
+    seed: int = 0,
+    executor: Optional[Executor] = None,
+    progress: bool = True,
+    movingai: Optional[Union[str, os.PathLike]] = None,
+    echo: Optional[Callable[[str], None]] = None,
+    command: str = "uavplan reproduce",
+) -> Reproduction:
+    """Runs the requested reports (table numbers 1-11, report names of :data:`REPORTS`, or
+    "all") in :data:`REPORTS` order and returns a :class:`Reproduction`.
+
+    ``quick``, ``seed``, ``executor``, ``progress`` and ``movingai``: see
+    :class:`uavplan.experiments.Settings`. With ``out`` (a directory, created if missing) every
+    report's CSV files and PNG figures are written there as it finishes, with ``summary.md`` and
+    ``claims.json``. ``echo`` receives each report's markdown (or its skip or failure line) as
+    soon as it is known. A report that raises is recorded as failed (and echoed with its error)
+    and the remaining reports still run. Backs ``uavplan reproduce``.
+    """
+    settings = Settings(quick=quick, seed=seed, executor=executor, progress=progress, movingai=None if movingai is None else Path(movingai))
+    chosen = _select(tables)
+    if out is not None:
+        _require_matplotlib()
+    directory = report_directory(out)
+    say = echo or (lambda text: None)
+    cache: dict = {}
+    done: list[ReportRun] = []
+    started = time.perf_counter()
+    for report in chosen:
+        run = _run(report, settings, cache, directory)
+        done.append(run)
+        say(run.markdown if run.status == "done" else _line(run))
+        if directory is not None:
+            _write_summary(directory, Reproduction(tuple(done), settings, time.perf_counter() - started), command)
+    result = Reproduction(tuple(done), settings, time.perf_counter() - started)
+    if directory is not None:
+        _write_summary(directory, result, command)
+    return result
+
+
+def machine() -> str:
+    """The machine a run was recorded on, in a few words: cores, processor, OS, Python."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.cpu_count()} cores ({model}), {platform.system()} {platform.machine()}, Python {platform.python_version()}"
+
+
+def _select(tables: Iterable[Union[str, int]]) -> list[Report]:
+    requested = [tables] if isinstance(tables, (str, int)) else list(tables)
+    names = {r.name for r in REPORTS}
+    wanted: set[str] = set()
+    for item in requested:
+        name = str(item).strip().lower()
+        if name == "all":
+            wanted |= names
+        elif name in names:
+            wanted.add(name)
+        else:
+            accepted = ", ".join(["all"] + [r.name for r in REPORTS])
+            raise ValueError(f"tables: unknown report {item!r}; accepted: {accepted}")
+    if not wanted:
+        raise ValueError(f"tables: no report requested; accepted: all, {', '.join(r.name for r in REPORTS)}")
+    return [r for r in REPORTS if r.name in wanted]
+
+
+def _run(report: Report, settings: Settings, cache: dict, directory: Optional[Path]) -> ReportRun:
+    clock = time.perf_counter()
+    missing = report.missing(settings)
+    if missing is not None:
+        return ReportRun(report.name, report.title, "skipped", 0.0, message=missing)
+    try:
+        output = report.run(settings, cache)
+        files: list[str] = []
+        if directory is not None:
+            for stem, table in output.tables:
+                files.append(table.to_csv(directory / f"{stem}.csv").name)
+            if output.figures is not None:
+                files += [p.name for p in output.figures(directory)]
+    except Exception:  # noqa: BLE001 - any failure of one report is recorded and the run goes on
+        return ReportRun(report.name, report.title, "failed", time.perf_counter() - clock, message=traceback.format_exc())
+    seconds = time.perf_counter() - clock
+    parts = [table.to_markdown() for _, table in output.tables]
+    if output.claims:
+        parts.append("\n".join(c.line() for c in output.claims))
+    parts.append(f"_Report {report.name}: {seconds:.1f} s._")
+    return ReportRun(report.name, report.title, "done", seconds, "\n\n".join(parts), tuple(output.claims), tuple(files))
+
+
+def _line(run: ReportRun) -> str:
+    if run.status == "skipped":
+        return f"_Report {run.name} ({run.title}) skipped: {run.message}._"
+    error = run.message.strip().splitlines()[-1] if run.message.strip() else "unknown error"
+    return f"_Report {run.name} ({run.title}) FAILED after {run.seconds:.1f} s: {error}_"
+
+
+def _write_summary(directory: Path, result: Reproduction, command: str) -> None:
+    settings = result.settings
+    lines = [
+        "# uavplan reproduce: results",
+        "",
+        f"Command: `{command}`; seed {settings.seed}{', quick' if settings.quick else ''}; "
+        f"{result.seconds:.0f} s on {machine()}.",
+        "",
+    ]
+    for run in result.reports:
+        lines += [run.markdown if run.status == "done" else _line(run), ""]
+    lines += ["## Report times", "", "| Report | Status | Time / s |", "|---|---|---|"]
+    lines += [f"| {r.name} | {r.status} | {r.seconds:.1f} |" for r in result.reports]
+    (directory / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    (directory / "claims.json").write_text(json.dumps(_plain(result.record(command)), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+
+
+def _plain(value: Any) -> Any:
+    """``value`` as plain JSON: NumPy numbers as Python numbers, NaN and infinities as null."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _require_matplotlib() -> None:
+    """Figures need matplotlib, which is an extra: say so before any work is done."""
+    try:
+        import matplotlib  # noqa: F401
+    except ModuleNotFoundError:
+        raise ModuleNotFoundError(
+            "out: writing figures needs matplotlib; install it with pip install 'uavplan[reproduce]', "
+            "or leave out the output directory"
+        ) from None
+
+
+def _version() -> str:
+    from .. import __version__
+
+    return __version__

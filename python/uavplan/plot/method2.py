@@ -1,0 +1,199 @@
+"""Figures of method 2 (matplotlib, imported inside the functions only): maps with the improved
+A* path and the fusion's flight, one flight among moving obstacles, and its animation, whose
+frames crowd around the encounters with the obstacles (:func:`animation_frames`)."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Optional
+
+import numpy as np
+
+from ..methods.fusion import FusionResult
+
+__all__ = ["animation", "animation_frames", "animation_html", "draw_flight", "maps_figure"]
+
+_OBSTACLE_COLOURS = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+# Share of the animation's spare frames spent on the iterations near an obstacle.
+_NEAR_SHARE = 0.75
+
+
+def _draw_grid(ax: Any, grid: Any, *, fontsize: Optional[float] = None) -> None:
+    array = np.asarray(grid.to_numpy() if hasattr(grid, "to_numpy") else grid) != 0
+    ax.imshow(array.T, origin="lower", cmap="Greys", vmin=0, vmax=1.6, extent=(-0.5, array.shape[0] - 0.5, -0.5, array.shape[1] - 0.5))
+    ax.set_xlim(-0.5, array.shape[0] - 0.5)
+    ax.set_ylim(-0.5, array.shape[1] - 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (cells)", fontsize=fontsize)
+    ax.set_ylabel("y (cells)", fontsize=fontsize)
+    if fontsize is not None:
+        ax.tick_params(labelsize=fontsize)
+
+
+def _draw_ends(ax: Any, result: FusionResult) -> None:
+    """Start and goal markers: the flight's first point and the global plan's goal."""
+    if len(result.path):
+        ax.plot(*result.path[0], "s", color="black", ms=6, zorder=5, label="start")
+    if result.plan.found:
+        ax.plot(*result.plan.grid_path[-1], "*", color="black", ms=11, zorder=5, label="goal")
+
+
+def _obstacle_label(k: int, result: FusionResult) -> str:
+    obstacle = result.obstacles[k]
+    return f"obstacle {k + 1} ({obstacle.kind}, r {obstacle.radius:.2f})"
+
+
+def _uav_at_iterations(result: FusionResult) -> np.ndarray:
+    """The UAV's position at every iteration boundary, (iterations + 1, 2)."""
+    dt = result.config.step / result.config.speed
+    ticks = np.arange(result.iterations + 1) * dt
+    index = np.searchsorted(result.times, ticks + 1e-9, side="right") - 1
+    return result.path[np.clip(index, 0, len(result.path) - 1)]
+
+
+def _surface_distances(result: FusionResult) -> np.ndarray:
+    """Distance from the UAV to each moving obstacle's surface at every iteration boundary,
+    (iterations + 1, K)."""
+    radii = np.array([o.radius for o in result.obstacles])
+    centres = result.obstacle_positions
+    return np.linalg.norm(centres - _uav_at_iterations(result)[:, None, :], axis=2) - radii
+
+
+def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, title: Optional[str] = None, columns: int = 4) -> Any:
+    """One panel per ``(label, grid, improved_path, fusion_result)``: the grid, the improved A*
+    (method 1) path, the fusion's A* grid path, its optimised polyline, the flown path, start
+    and goal."""
+    import matplotlib.pyplot as plt
+
+    rows = max(1, -(-len(runs) // columns))
+    width = min(columns, max(1, len(runs)))
+    fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, 3.6 * rows), squeeze=False)
+    for ax in axes.flat[len(runs):]:
+        ax.axis("off")
+    for ax, (label, grid, improved, fusion) in zip(axes.flat, runs):
+        _draw_grid(ax, grid, fontsize=7)
+        if fusion.plan.found:
+            cells = fusion.plan.grid_path
+            ax.plot(cells[:, 0], cells[:, 1], color="0.6", lw=0.8, ls=":", label="fusion A* cells")
+            poly = fusion.plan.polyline
+            ax.plot(poly[:, 0], poly[:, 1], "o", color="tab:orange", ms=2.5, label="polyline nodes")
+            ax.plot(fusion.path[:, 0], fusion.path[:, 1], color="tab:orange", lw=1.6, label="fusion (flown)")
+        if len(improved):
+            ax.plot(improved[:, 0], improved[:, 1], color="tab:blue", lw=1.2, label="improved A*")
+        _draw_ends(ax, fusion)
+        ax.set_title(label, fontsize=9)
+    if runs:
+        axes.flat[0].legend(loc="lower right", fontsize=6, framealpha=0.8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def draw_flight(ax: Any, grid: Any, result: FusionResult, *, obstacle_trails: bool = True) -> Any:
+    """One flight on ``ax``: grid, optimised global path, the UAV's path, start and goal, and
+    every moving obstacle (its track, and its disc where it came closest to the UAV, with the
+    UAV's position then marked x), each named in the legend. Returns ``ax``."""
+    from matplotlib.patches import Circle
+
+    _draw_grid(ax, grid)
+    if result.plan.found:
+        poly = result.plan.polyline
+        ax.plot(poly[:, 0], poly[:, 1], color="0.5", lw=1.0, ls="--", label="optimised global path")
+    ax.plot(result.path[:, 0], result.path[:, 1], color="tab:orange", lw=1.5, label="UAV path")
+    _draw_ends(ax, result)
+    positions = result.obstacle_positions
+    if len(positions) and result.obstacles:
+        closest = _surface_distances(result).argmin(axis=0)
+        uav = _uav_at_iterations(result)
+        for k, obstacle in enumerate(result.obstacles):
+            colour = _OBSTACLE_COLOURS[k % len(_OBSTACLE_COLOURS)]
+            track = positions[:, k] if obstacle_trails else positions[closest[k] : closest[k] + 1, k]
+            ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.7, label=_obstacle_label(k, result))
+            ax.add_patch(Circle(tuple(positions[closest[k], k]), obstacle.radius, color=colour, alpha=0.55))
+            ax.plot(*uav[closest[k]], "x", color=colour, ms=6)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, framealpha=0.8)
+    return ax
+
+
+def animation_frames(result: FusionResult, frames: int = 60) -> np.ndarray:
+    """The iterations :func:`animation` shows, sorted: the first and the last, the iteration of
+    each moving obstacle's closest approach to the UAV, then the rest of the ``frames`` budget,
+    three quarters spread over the iterations where the UAV is within
+    ``config.safety_threshold`` of an obstacle's surface (where the field switches on) and the
+    rest over the others. Fewer when the flight is shorter; more only when ``frames`` is below
+    the number of obstacles + 2."""
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 2:
+        raise ValueError(f"frames: expected an integer >= 2, got {frames!r}")
+    last = result.iterations if len(result.obstacle_positions) else 0
+    required = {0, last}
+    near = np.zeros(last + 1, dtype=bool)
+    if last and result.obstacles:
+        distances = _surface_distances(result)
+        required.update(int(k) for k in distances.argmin(axis=0))
+        near = (distances <= result.config.safety_threshold).any(axis=1)
+    rest = np.setdiff1d(np.arange(last + 1), sorted(required))
+    close, far = rest[near[rest]], rest[~near[rest]]
+    spare = max(0, frames - len(required))
+    share = spare if len(far) == 0 else int(np.ceil(_NEAR_SHARE * spare))
+    far_count = min(len(far), spare - min(len(close), share))
+    close_count = min(len(close), spare - far_count)
+    chosen = [*required, *_spread(close, close_count), *_spread(far, far_count)]
+    return np.unique(np.asarray(chosen, dtype=int))
+
+
+def _spread(candidates: np.ndarray, count: int) -> np.ndarray:
+    """``count`` of the sorted ``candidates``, evenly spaced along them."""
+    if count <= 0:
+        return candidates[:0]
+    return candidates[np.linspace(0, len(candidates) - 1, num=count).round().astype(int)]
+
+
+def animation(
+    grid: Any, result: FusionResult, *, frames: int = 60, interval: int = 80, size: float = 4.0, dpi: int = 72
+) -> Any:
+    """A ``matplotlib.animation.FuncAnimation`` of the flight: the UAV, its path so far and the
+    moving discs at the iterations of :func:`animation_frames` (``frames`` in all, dense around
+    the encounters), ``interval`` ms apart, on a ``size`` inch square figure at ``dpi``. The
+    title gives the time, the iteration and the distance to the nearest obstacle's surface."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.patches import Circle
+
+    fig, ax = plt.subplots(figsize=(size * 1.45, size), dpi=dpi)
+    _draw_grid(ax, grid, fontsize=7)
+    if result.plan.found:
+        poly = result.plan.polyline
+        ax.plot(poly[:, 0], poly[:, 1], color="0.5", lw=1.0, ls="--", label="optimised global path")
+    _draw_ends(ax, result)
+    ticks = animation_frames(result, frames)
+    dt = result.config.step / result.config.speed
+    uav_points = _uav_at_iterations(result) if len(result.path) else np.zeros((1, 2))
+    distances = _surface_distances(result) if result.obstacles and len(result.path) else None
+    trail, = ax.plot([], [], color="tab:orange", lw=1.5, label="UAV path")
+    uav, = ax.plot([], [], "o", color="tab:orange", ms=5)
+    discs = []
+    for k, o in enumerate(result.obstacles):
+        colour = _OBSTACLE_COLOURS[k % len(_OBSTACLE_COLOURS)]
+        discs.append(ax.add_patch(Circle((0.0, 0.0), o.radius, color=colour, alpha=0.6, label=_obstacle_label(k, result))))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=6, framealpha=0.8)
+    label = ax.set_title("", fontsize=8)
+    fig.tight_layout()
+
+    def draw(tick: int) -> list:
+        shown = result.times <= tick * dt + 1e-9
+        trail.set_data(result.path[shown, 0], result.path[shown, 1])
+        uav.set_data([uav_points[tick, 0]], [uav_points[tick, 1]])
+        for k, disc in enumerate(discs):
+            disc.center = tuple(result.obstacle_positions[tick, k])
+        nearest = f", nearest obstacle {distances[tick].min():.2f}" if distances is not None else ""
+        label.set_text(f"t = {tick * dt:.1f} s, iteration {tick}{nearest}")
+        return [trail, uav, label, *discs]
+
+    anim = FuncAnimation(fig, draw, frames=ticks, interval=interval, blit=False)
+    plt.close(fig)
+    return anim
+
+
+def animation_html(grid: Any, result: FusionResult, **options: Any) -> str:
+    """:func:`animation` as self-contained JavaScript/HTML (``to_jshtml``), for notebooks."""
+    return animation(grid, result, **options).to_jshtml(default_mode="once")

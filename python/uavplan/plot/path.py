@@ -1,0 +1,46 @@
+"""A path on its grid, for any planner's result."""
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+
+__all__ = ["plot_path"]
+
+
+def plot_path(grid: Any, result_or_path: Any, *, ax: Any = None, title: Optional[str] = None, label: Optional[str] = None) -> Any:
+    """Draws a 2D ``grid`` (blocked cells dark, x right, y up) and a path on it: a
+    :class:`uavplan.PlanResult` or any result with a ``path`` or ``trajectory``, or an (N, 2)
+    array. Returns the axes."""
+    import matplotlib.pyplot as plt
+
+    cells = np.asarray(grid.to_numpy() if hasattr(grid, "to_numpy") else grid) != 0
+    if cells.ndim != 2:
+        raise ValueError(f"grid: plot_path draws 2D grids [x, y], got shape {cells.shape}")
+    path = _points(result_or_path)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 5 * cells.shape[1] / max(cells.shape[0], 1)))
+    ax.imshow(cells.T, origin="lower", cmap="Greys", vmin=0, vmax=1.4, interpolation="nearest")
+    if len(path):
+        ax.plot(*path.T, "-", color="tab:orange", lw=1.4, label=label or "path")
+        ax.plot(*path[0], "o", color="tab:green", ms=6, label="start")
+        ax.plot(*path[-1], "*", color="tab:red", ms=9, label="goal")
+        ax.legend(loc="best", fontsize=7)
+    ax.set_xlabel("x (cells)")
+    ax.set_ylabel("y (cells)")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def _points(value: Any) -> np.ndarray:
+    for attribute in ("trajectory", "path"):
+        if hasattr(value, attribute):
+            value = getattr(value, attribute)
+            break
+    points = np.asarray(value, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 2:
+        raise ValueError(
+            f"result_or_path: expected a result with a 2D path or an (N, 2) array, got an array of shape {points.shape}"
+        )
+    return points

@@ -1,0 +1,179 @@
+//! Every parameter of a fusion run (paper, Table 5) and its validation.
+use crate::error::{positive, Result};
+use crate::field::FieldParams;
+use crate::invalid;
+use crate::path::polyline::PolylineOptions;
+use crate::search::Heuristic;
+
+/// Most iterations a run may take (`max_iterations`): the trajectory records every one.
+pub const MAX_ITERATIONS: u64 = 10_000_000;
+
+/// Most iterations of the obstacles' future one safety check may look ahead
+/// (`prediction_horizon / dt`, 20 by default); every candidate motion of every iteration rolls
+/// them out, so a tiny step with a long horizon would otherwise never finish.
+pub const MAX_HORIZON_STEPS: f64 = 10_000.0;
+
+/// Every parameter of a fusion run. `Default` is the paper's Table 5 (k = 30, m = 10, p0 = 4,
+/// l = 0.2, 1000 iterations, a = 0.7) plus our choices for what the paper leaves open.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FusionConfig {
+    /// Gains, influence distance, smoothing and decay of the potential fields.
+    pub field: FieldParams,
+    /// Step size l (cells per iteration).
+    pub step: f64,
+    /// Iteration limit of the simulation, 1 to [`MAX_ITERATIONS`].
+    pub max_iterations: u64,
+    /// Distance along the path from the UAV's projection to the attraction target; the target
+    /// is also kept within this distance of the UAV. Must stay below 1/alpha.
+    pub look_ahead: f64,
+    /// Distance from a moving obstacle's surface below which the field takes over.
+    pub safety_threshold: f64,
+    /// Distance every step keeps from a moving obstacle's surface.
+    pub obstacle_margin: f64,
+    /// UAV speed (cells per second): an iteration lasts step / speed seconds.
+    pub speed: f64,
+    /// Iterations over which local minima and oscillation are detected.
+    pub stall_window: usize,
+    /// Seconds over which a step's end point must stay clear of the obstacles' (scripted)
+    /// future positions were the UAV to stop there; at most [`MAX_HORIZON_STEPS`] iterations.
+    pub prediction_horizon: f64,
+    /// The three-stage polyline optimisation of the global path.
+    pub polyline: PolylineOptions,
+    /// Heuristic h of the global search.
+    pub heuristic: Heuristic,
+    /// Whether the global search multiplies by the dynamic weight w(n).
+    pub dynamic_weight: bool,
+}
+
+impl Default for FusionConfig {
+    fn default() -> Self {
+        Self {
+            field: FieldParams::default(),
+            step: 0.2,
+            max_iterations: 1000,
+            look_ahead: 2.0,
+            safety_threshold: 2.0,
+            obstacle_margin: 0.1,
+            speed: 1.0,
+            stall_window: 20,
+            prediction_horizon: 4.0,
+            polyline: PolylineOptions::default(),
+            heuristic: Heuristic::Euclidean,
+            dynamic_weight: true,
+        }
+    }
+}
+
+impl FusionConfig {
+    /// Checks every parameter; the error names the first bad one.
+    pub fn validate(&self) -> Result<()> {
+        self.field.validate()?;
+        positive("step", self.step)?;
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
+            return Err(invalid!(
+                "max_iterations: must be an integer from 1 to {MAX_ITERATIONS}, got {}",
+                self.max_iterations
+            ));
+        }
+        positive("look_ahead", self.look_ahead)?;
+        let reach = self.field.attraction_reach();
+        if self.look_ahead >= reach {
+            return Err(invalid!(
+                "look_ahead: must be below 1/decay = {reach} so that the improved attraction \
+                 points toward its target, got {}",
+                self.look_ahead
+            ));
+        }
+        positive("safety_threshold", self.safety_threshold)?;
+        if !(self.obstacle_margin.is_finite()
+            && self.obstacle_margin >= 0.0
+            && self.obstacle_margin < self.safety_threshold)
+        {
+            return Err(invalid!(
+                "obstacle_margin: must be a finite number >= 0 and below safety_threshold = {}, got {}",
+                self.safety_threshold,
+                self.obstacle_margin
+            ));
+        }
+        positive("speed", self.speed)?;
+        if !(self.prediction_horizon.is_finite() && self.prediction_horizon >= 0.0) {
+            return Err(invalid!(
+                "prediction_horizon: must be a finite number >= 0 (seconds), got {}",
+                self.prediction_horizon
+            ));
+        }
+        let (dt, steps) = (self.dt(), self.horizon_steps());
+        if steps > MAX_HORIZON_STEPS {
+            return Err(invalid!(
+                "prediction_horizon: {} s at dt = step / speed = {dt} s is {steps} iterations per \
+                 safety check, above the limit of {MAX_HORIZON_STEPS}; accepted: at most {} s \
+                 for this step and speed (or a longer step)",
+                self.prediction_horizon,
+                MAX_HORIZON_STEPS * dt
+            ));
+        }
+        if self.stall_window < 2 {
+            return Err(invalid!(
+                "stall_window: must be an integer >= 2, got {}",
+                self.stall_window
+            ));
+        }
+        self.polyline.validate()
+    }
+
+    /// Duration of one iteration (seconds).
+    pub fn dt(&self) -> f64 {
+        self.step / self.speed
+    }
+
+    /// Iterations the prediction horizon spans, ceil(prediction_horizon / dt).
+    pub fn horizon_steps(&self) -> f64 {
+        (self.prediction_horizon / self.dt()).ceil()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_parameter() {
+        type Spoil = fn(&mut FusionConfig);
+        let cases: [(&str, Spoil); 10] = [
+            ("step", |c| c.step = 0.0),
+            ("max_iterations", |c| c.max_iterations = 0),
+            ("max_iterations", |c| c.max_iterations = MAX_ITERATIONS + 1),
+            ("prediction_horizon", |c| c.prediction_horizon = 1e6),
+            // A tiny step makes the default 4 s horizon 4e7 iterations.
+            ("prediction_horizon", |c| c.step = 1e-7),
+            ("look_ahead", |c| c.look_ahead = 4.0),
+            ("attractive_gain", |c| c.field.attractive_gain = f64::NAN),
+            ("repulsive_gain", |c| c.field.repulsive_gain = -1.0),
+            ("obstacle_margin", |c| c.obstacle_margin = 5.0),
+            ("sample_interval", |c| c.polyline.sample_interval = 0.0),
+        ];
+        for (name, spoil) in cases {
+            let mut c = FusionConfig::default();
+            spoil(&mut c);
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.starts_with(name), "{name}: {e}");
+        }
+        assert!(FusionConfig::default().validate().is_ok());
+        let e = FusionConfig {
+            prediction_horizon: 2001.0,
+            ..FusionConfig::default()
+        }
+        .validate()
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("2001 s") && e.contains("10005 iterations") && e.contains("at most 2000 s"),
+            "{e}"
+        );
+        let at_limit = FusionConfig {
+            prediction_horizon: 2000.0,
+            ..FusionConfig::default()
+        };
+        assert!(at_limit.validate().is_ok());
+    }
+}

@@ -1,0 +1,485 @@
+//! The simulation loop (Table 4, steps 4 to 7): per iteration the mode switch between path
+//! following and the potential field, the field's step, and the bookkeeping of what was flown.
+use super::config::FusionConfig;
+use super::obstacles::{MovingObstacle, Track};
+use super::route::{GlobalPlan, Route};
+use super::safety::{finish, Moves};
+use crate::error::Result;
+use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
+use crate::path::polyline::segment_free;
+use crate::search::Workspace;
+use rayon::prelude::*;
+use std::collections::VecDeque;
+use std::time::Instant;
+
+/// A force below this fraction of the attractive gain counts as vanished (a local minimum).
+const FORCE_EPS: f64 = 1e-9;
+
+/// How a simulation ended, in the planners' one status vocabulary (`SearchStatus`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FusionStatus {
+    /// The UAV reached the goal.
+    Found,
+    /// `max_iterations` were spent before the goal.
+    BudgetExhausted,
+    /// The global search found no path; nothing was flown.
+    NoPath,
+}
+
+impl FusionStatus {
+    /// "found", "budget_exhausted" or "no_path", as `SearchStatus::as_str`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FusionStatus::Found => "found",
+            FusionStatus::BudgetExhausted => "budget_exhausted",
+            FusionStatus::NoPath => "no_path",
+        }
+    }
+}
+
+/// What a simulation returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FusionOutcome {
+    pub status: FusionStatus,
+    /// Positions flown, start first, with `times` (seconds): the end of every iteration and
+    /// every path node passed within one.
+    pub trajectory: Vec<[f64; 2]>,
+    pub times: Vec<f64>,
+    /// Iterations (steps of at most l, waiting included) until the goal or the limit.
+    pub iterations: u64,
+    /// Length of the trajectory.
+    pub path_length: f64,
+    /// Smallest distance between the trajectory and a blocked cell's square (inf: none).
+    pub min_clearance_cells: f64,
+    /// Per moving obstacle, the smallest distance between the UAV and its surface.
+    pub min_clearance_obstacles: Vec<f64>,
+    /// Switches from path following to the field.
+    pub apf_activations: u64,
+    /// Iterations steered by the field.
+    pub apf_iterations: u64,
+    pub local_minima: u64,
+    pub oscillations: u64,
+    /// Escapes that found a detour, and those that did not.
+    pub escapes: u64,
+    pub escape_failures: u64,
+    /// (iteration, obstacle) pairs in which the UAV came closer to a moving obstacle's centre
+    /// than its radius, plus iterations whose motion touched a blocked cell.
+    pub collisions: u64,
+    /// Obstacle centres at the start of every iteration and at the end: (iterations + 1) rows
+    /// of one point per obstacle, row-major.
+    pub obstacle_positions: Vec<[f64; 2]>,
+    pub elapsed_s: f64,
+}
+
+/// Steps 4 to 7 of Table 4: flies the plan's optimised path among `obstacles`.
+pub fn simulate(
+    grid: &OccupancyGrid,
+    plan: &GlobalPlan,
+    obstacles: &[MovingObstacle],
+    config: &FusionConfig,
+) -> Result<FusionOutcome> {
+    let clock = Instant::now();
+    config.validate()?;
+    let field = ObstacleDistance::new(grid)?;
+    let dims = grid.dims();
+    let tracks = obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| Track::new(i, o, dims))
+        .collect::<Result<Vec<_>>>()?;
+    let Some(stages) = &plan.polyline else {
+        return Ok(FusionOutcome {
+            status: FusionStatus::NoPath,
+            trajectory: vec![],
+            times: vec![],
+            iterations: 0,
+            path_length: 0.0,
+            min_clearance_cells: f64::INFINITY,
+            min_clearance_obstacles: vec![f64::INFINITY; tracks.len()],
+            apf_activations: 0,
+            apf_iterations: 0,
+            local_minima: 0,
+            oscillations: 0,
+            escapes: 0,
+            escape_failures: 0,
+            collisions: 0,
+            obstacle_positions: vec![],
+            elapsed_s: clock.elapsed().as_secs_f64(),
+        });
+    };
+    let route = Route::new(
+        stages
+            .third
+            .iter()
+            .map(|p| Point::new(p[0], p[1]))
+            .collect(),
+    );
+    let mut sim = Sim::new(grid, field, config, tracks, route);
+    sim.run();
+    let mut out = sim.out;
+    out.elapsed_s = clock.elapsed().as_secs_f64();
+    Ok(out)
+}
+
+/// Many scenarios on one plan, in parallel on all cores.
+pub fn simulate_many(
+    grid: &OccupancyGrid,
+    plan: &GlobalPlan,
+    scenarios: &[Vec<MovingObstacle>],
+    config: &FusionConfig,
+) -> Vec<Result<FusionOutcome>> {
+    scenarios
+        .par_iter()
+        .map(|obstacles| simulate(grid, plan, obstacles, config))
+        .collect()
+}
+
+pub(super) struct Sim<'a> {
+    pub(super) grid: &'a OccupancyGrid,
+    pub(super) field: ObstacleDistance<'a>,
+    pub(super) cfg: &'a FusionConfig,
+    pub(super) tracks: Vec<Track>,
+    pub(super) route: Route,
+    /// Progress: arc length of the UAV on the route (exact while on it, else its projection).
+    pub(super) s: f64,
+    pub(super) on_path: bool,
+    pub(super) rejoin: Option<(Point, f64)>,
+    pub(super) apf: bool,
+    pub(super) q: Point,
+    pub(super) goal: Point,
+    pub(super) tick: u64,
+    /// Positions at the end of the last iterations steered by the field.
+    pub(super) window: VecDeque<Point>,
+    pub(super) cooldown: usize,
+    /// After an escape: the arc length where the detour rejoins, and iterations left.
+    pub(super) escaping: Option<(f64, usize)>,
+    pub(super) ws: Workspace,
+    pub(super) out: FusionOutcome,
+}
+
+impl<'a> Sim<'a> {
+    fn new(
+        grid: &'a OccupancyGrid,
+        field: ObstacleDistance<'a>,
+        cfg: &'a FusionConfig,
+        tracks: Vec<Track>,
+        route: Route,
+    ) -> Self {
+        let q = route.pts[0];
+        let goal = route.pts[route.pts.len() - 1];
+        let k = tracks.len();
+        let out = FusionOutcome {
+            status: FusionStatus::BudgetExhausted,
+            trajectory: vec![[q.x, q.y]],
+            times: vec![0.0],
+            iterations: 0,
+            path_length: 0.0,
+            min_clearance_cells: f64::INFINITY,
+            min_clearance_obstacles: vec![f64::INFINITY; k],
+            apf_activations: 0,
+            apf_iterations: 0,
+            local_minima: 0,
+            oscillations: 0,
+            escapes: 0,
+            escape_failures: 0,
+            collisions: 0,
+            obstacle_positions: tracks
+                .iter()
+                .map(|t| {
+                    let c = t.at(0.0);
+                    [c.x, c.y]
+                })
+                .collect(),
+            elapsed_s: 0.0,
+        };
+        Self {
+            grid,
+            field,
+            cfg,
+            tracks,
+            route,
+            s: 0.0,
+            on_path: true,
+            rejoin: None,
+            apf: false,
+            q,
+            goal,
+            tick: 0,
+            window: VecDeque::new(),
+            cooldown: 0,
+            escaping: None,
+            ws: Workspace::default(),
+            out,
+        }
+    }
+
+    fn run(&mut self) {
+        let dt = self.cfg.dt();
+        if self.q == self.goal {
+            self.out.status = FusionStatus::Found;
+        }
+        while self.out.status != FusionStatus::Found && self.tick < self.cfg.max_iterations {
+            let t0 = self.tick as f64 * dt;
+            let c0: Vec<Point> = self.tracks.iter().map(|t| t.at(t0)).collect();
+            let c1: Vec<Point> = self.tracks.iter().map(|t| t.at(t0 + dt)).collect();
+            match self.escaping {
+                Some((arc, left)) if self.s < arc && left > 0 => {
+                    self.escaping = Some((arc, left - 1));
+                }
+                _ => {
+                    self.escaping = None;
+                    self.update_mode(&c0, &c1);
+                }
+            }
+            let motion = if self.apf {
+                self.out.apf_iterations += 1;
+                self.field_motion(&c0, &c1)
+            } else {
+                self.follow_motion(&c0, &c1, true)
+            };
+            self.execute(&motion, &c0, &c1, t0);
+            if self.apf {
+                self.watch_stall(&c0);
+            }
+            if self.q == self.goal {
+                self.out.status = FusionStatus::Found;
+            }
+        }
+        self.out.iterations = self.tick;
+    }
+
+    /// Step 4 and the switches of steps 5 and 6: the field takes over when a moving obstacle's
+    /// surface is closer than the safety threshold, and hands back once every obstacle is
+    /// beyond it and either beyond p0 or not approaching.
+    fn update_mode(&mut self, c0: &[Point], c1: &[Point]) {
+        let (safety, p0) = (self.cfg.safety_threshold, self.cfg.field.influence_distance);
+        let mut near = false;
+        let mut clear = true;
+        for (i, t) in self.tracks.iter().enumerate() {
+            let d = (self.q - c0[i]).norm() - t.radius;
+            let approaching = (c1[i] - c0[i]).dot(&(self.q - c0[i])) > 0.0;
+            near |= d < safety;
+            clear &= d >= safety && (d > p0 || !approaching);
+        }
+        if !self.apf && near {
+            self.apf = true;
+            self.out.apf_activations += 1;
+            self.rejoin = None;
+            self.window.clear();
+        } else if self.apf && clear {
+            self.apf = false;
+            self.window.clear();
+            self.on_path = self.q == self.route.at(self.s);
+            self.rejoin = None;
+        }
+    }
+
+    /// Step 5: one step of length l along the field's force (straight to the goal when it is
+    /// within a step).
+    fn field_motion(&mut self, c0: &[Point], c1: &[Point]) -> Moves {
+        let target = self.target();
+        let moving: Vec<(Point, f64)> = self
+            .tracks
+            .iter()
+            .zip(c0)
+            .map(|(t, &c)| (c, t.radius))
+            .collect();
+        let force = self
+            .cfg
+            .field
+            .evaluate(self.q, target, Some(&self.field), &moving)
+            .force;
+        if force.norm() <= FORCE_EPS * self.cfg.field.attractive_gain {
+            self.out.local_minima += 1;
+            self.escape(c0);
+            return self.follow_motion(c0, c1, false);
+        }
+        let step = self.cfg.step;
+        let to_goal = self.goal - self.q;
+        let primary = if to_goal.norm() <= step && segment_free(self.grid, self.q, self.goal) {
+            finish(self.goal, to_goal.norm() / step)
+        } else {
+            vec![(self.q + force * (step / force.norm()), 1.0)]
+        };
+        self.choose(primary, force, c0, c1).0
+    }
+
+    /// Moves the UAV, records the trajectory and the measurements, counts collisions.
+    fn execute(&mut self, motion: &[(Point, f64)], c0: &[Point], c1: &[Point], t0: f64) {
+        let dt = self.cfg.dt();
+        if !self.statically_free(motion) {
+            self.out.collisions += 1;
+        }
+        let seps = self.separations(motion, c0, c1);
+        for (i, sep) in seps.into_iter().enumerate() {
+            if sep < 0.0 {
+                self.out.collisions += 1;
+            }
+            let m = &mut self.out.min_clearance_obstacles[i];
+            *m = m.min(sep);
+        }
+        let mut prev = self.q;
+        for &(p, tau) in motion {
+            if p != prev {
+                self.out.path_length += (p - prev).norm();
+                let cap = self.out.min_clearance_cells;
+                self.out.min_clearance_cells = self.field.segment_clearance(prev, p, cap);
+            }
+            self.out.trajectory.push([p.x, p.y]);
+            self.out.times.push(t0 + tau * dt);
+            prev = p;
+        }
+        self.q = prev;
+        self.tick += 1;
+        self.out
+            .obstacle_positions
+            .extend(c1.iter().map(|c| [c.x, c.y]));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::FieldKind;
+    use crate::fusion::plan_global;
+    use crate::fusion::Motion;
+    use std::f64::consts::PI;
+
+    fn plan(grid: &OccupancyGrid, s: [i64; 2], g: [i64; 2], cfg: &FusionConfig) -> GlobalPlan {
+        plan_global(grid, &s, &g, cfg, &mut Workspace::default()).unwrap()
+    }
+
+    /// xorshift64 in [0, 1).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn random_map(n: usize, density: f64, rng: &mut Rng) -> OccupancyGrid {
+        let flags: Vec<bool> = (0..n * n)
+            .map(|i| i != 0 && i != n * n - 1 && rng.next() < density)
+            .collect();
+        OccupancyGrid::from_blocked(&[n, n], flags).unwrap()
+    }
+
+    /// Obstacles crossing the path near where the UAV will be.
+    fn crossing_obstacles(
+        route: &[[f64; 3]],
+        n: usize,
+        count: usize,
+        rng: &mut Rng,
+    ) -> Vec<MovingObstacle> {
+        let r = Route::new(route.iter().map(|p| Point::new(p[0], p[1])).collect());
+        let mut out = vec![];
+        for i in 0..count {
+            let p = r.at(r.total() * (0.25 + 0.5 * rng.next()));
+            let radius = 0.4 + 0.4 * rng.next();
+            let clamp = |v: f64| v.clamp(-0.5 + radius, n as f64 - 0.5 - radius);
+            let speed = 0.2 + 0.4 * rng.next();
+            let motion = if i % 2 == 0 {
+                let a = rng.next() * 2.0 * PI;
+                Motion::Bounce {
+                    position: [clamp(p.x + 3.0 * a.cos()), clamp(p.y + 3.0 * a.sin())],
+                    velocity: [-speed * a.cos(), -speed * a.sin()],
+                }
+            } else {
+                let mut waypoints = vec![];
+                for _ in 0..3 {
+                    let (dx, dy) = (4.0 * rng.next() - 2.0, 4.0 * rng.next() - 2.0);
+                    waypoints.push([clamp(p.x + dx), clamp(p.y + dy)]);
+                }
+                Motion::Loop { waypoints, speed }
+            };
+            out.push(MovingObstacle { motion, radius });
+        }
+        out
+    }
+
+    #[test]
+    fn follows_the_path_on_a_static_map() {
+        let g = OccupancyGrid::empty(&[10, 10]).unwrap();
+        let cfg = FusionConfig::default();
+        let p = plan(&g, [0, 0], [9, 9], &cfg);
+        let out = simulate(&g, &p, &[], &cfg).unwrap();
+        assert_eq!(out.status, FusionStatus::Found);
+        let length = 9.0 * 2f64.sqrt();
+        assert!((out.path_length - length).abs() < 1e-9);
+        assert_eq!(out.iterations, (length / cfg.step).ceil() as u64);
+        assert_eq!((out.apf_activations, out.collisions), (0, 0));
+        assert_eq!(out.trajectory.last(), Some(&[9.0, 9.0]));
+        assert_eq!(out.times.len(), out.trajectory.len());
+    }
+
+    #[test]
+    fn the_iteration_limit_is_a_spent_budget() {
+        let g = OccupancyGrid::empty(&[10, 10]).unwrap();
+        let cfg = FusionConfig {
+            max_iterations: 5,
+            ..FusionConfig::default()
+        };
+        let out = simulate(&g, &plan(&g, [0, 0], [9, 9], &cfg), &[], &cfg).unwrap();
+        assert_eq!((out.status, out.iterations), (FusionStatus::BudgetExhausted, 5));
+        assert_eq!(out.status.as_str(), "budget_exhausted");
+        assert_eq!(FusionStatus::Found.as_str(), "found");
+    }
+
+    #[test]
+    fn head_on_obstacle_is_avoided() {
+        let g = OccupancyGrid::empty(&[20, 9]).unwrap();
+        let cfg = FusionConfig::default();
+        let p = plan(&g, [0, 4], [19, 4], &cfg);
+        let obstacle = MovingObstacle {
+            motion: Motion::Bounce {
+                position: [15.0, 4.0],
+                velocity: [-0.4, 0.0],
+            },
+            radius: 0.8,
+        };
+        for kind in [FieldKind::Improved, FieldKind::Traditional] {
+            let mut c = cfg;
+            c.field.kind = kind;
+            let out = simulate(&g, &p, std::slice::from_ref(&obstacle), &c).unwrap();
+            assert_eq!(out.status, FusionStatus::Found, "{kind:?}");
+            assert!(out.apf_activations >= 1);
+            assert_eq!(out.collisions, 0);
+            assert!(out.min_clearance_obstacles[0] >= c.obstacle_margin - 1e-9);
+            assert_eq!(out.obstacle_positions.len() as u64, out.iterations + 1);
+        }
+    }
+
+    #[test]
+    fn seeded_scenarios_never_collide_and_terminate() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut cfg = FusionConfig {
+            max_iterations: 600,
+            ..FusionConfig::default()
+        };
+        let (mut runs, mut reached) = (0, 0);
+        for map in 0..12 {
+            let g = random_map(20, 0.2, &mut rng);
+            let p = plan(&g, [0, 0], [19, 19], &cfg);
+            let Some(stages) = &p.polyline else { continue };
+            for kind in [FieldKind::Improved, FieldKind::Traditional] {
+                cfg.field.kind = kind;
+                let obstacles = crossing_obstacles(&stages.third, 20, 2 + map % 3, &mut rng);
+                let out = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                assert_eq!(out.collisions, 0, "map {map} {kind:?}");
+                assert!(out.iterations <= cfg.max_iterations);
+                assert!(out.min_clearance_cells > 0.0);
+                let again = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                assert_eq!(
+                    (again.trajectory, again.times, again.iterations),
+                    (out.trajectory, out.times, out.iterations)
+                );
+                runs += 1;
+                reached += usize::from(out.status == FusionStatus::Found);
+            }
+        }
+        assert!(runs > 10 && reached * 10 >= runs * 8, "{reached}/{runs}");
+    }
+}
