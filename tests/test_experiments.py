@@ -312,10 +312,12 @@ def test_a_sweep_on_a_dask_cluster_equals_the_local_one():
 # --- Documents generated from the committed results -------------------------------------------
 
 
-def test_readme_claim_table_is_the_committed_claims():
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    start, end = readme.index(cli.CLAIMS_START) + len(cli.CLAIMS_START), readme.index(cli.CLAIMS_END)
-    assert readme[start:end].strip() == claims_markdown(json.loads(COMMITTED.read_text()))
+@pytest.mark.parametrize("document, every", [("README.md", False), ("docs/interpretation.md", True)])
+def test_claim_tables_in_the_documents_are_the_committed_claims(document, every):
+    text = (ROOT / document).read_text(encoding="utf-8")
+    start_marker, end_marker = cli.CLAIM_BLOCKS[every]
+    start, end = text.index(start_marker) + len(start_marker), text.index(end_marker)
+    assert text[start:end].strip() == claims_markdown(json.loads(COMMITTED.read_text()), headline_only=not every)
 
 
 def test_committed_results_are_a_full_default_run():

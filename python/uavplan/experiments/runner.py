@@ -245,6 +245,9 @@ def _require_matplotlib() -> None:
 
 
 def _version() -> str:
-    from .. import __version__
+    from importlib.metadata import PackageNotFoundError, version
 
-    return __version__
+    try:
+        return version("uavplan")
+    except PackageNotFoundError:
+        return "unknown"

@@ -3,6 +3,7 @@ A* path and the fusion's flight, one flight among moving obstacles, and its anim
 frames crowd around the encounters with the obstacles (:func:`animation_frames`)."""
 from __future__ import annotations
 
+import numbers
 from collections.abc import Sequence
 from typing import Any, Optional
 
@@ -66,7 +67,7 @@ def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, ti
 
     rows = max(1, -(-len(runs) // columns))
     width = min(columns, max(1, len(runs)))
-    fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, 3.6 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, 3.6 * rows), squeeze=False, layout="constrained")
     for ax in axes.flat[len(runs):]:
         ax.axis("off")
     for ax, (label, grid, improved, fusion) in zip(axes.flat, runs):
@@ -85,7 +86,6 @@ def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, ti
         axes.flat[0].legend(loc="lower right", fontsize=6, framealpha=0.8)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
     return fig
 
 
@@ -122,9 +122,9 @@ def animation_frames(result: FusionResult, frames: int = 60) -> np.ndarray:
     ``config.safety_threshold`` of an obstacle's surface (where the field switches on) and the
     rest over the others. Fewer when the flight is shorter; more only when ``frames`` is below
     the number of obstacles + 2."""
-    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 2:
+    if isinstance(frames, bool) or not isinstance(frames, numbers.Integral) or frames < 2:
         raise ValueError(f"frames: expected an integer >= 2, got {frames!r}")
-    last = result.iterations if len(result.obstacle_positions) else 0
+    last = result.iterations
     required = {0, last}
     near = np.zeros(last + 1, dtype=bool)
     if last and result.obstacles:
@@ -155,6 +155,8 @@ def animation(
     moving discs at the iterations of :func:`animation_frames` (``frames`` in all, dense around
     the encounters), ``interval`` ms apart, on a ``size`` inch square figure at ``dpi``. The
     title gives the time, the iteration and the distance to the nearest obstacle's surface."""
+    if not len(result.path):
+        raise ValueError(f"result: nothing to animate, the flight has no path (status {result.status!r})")
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
     from matplotlib.patches import Circle
@@ -167,8 +169,8 @@ def animation(
     _draw_ends(ax, result)
     ticks = animation_frames(result, frames)
     dt = result.config.step / result.config.speed
-    uav_points = _uav_at_iterations(result) if len(result.path) else np.zeros((1, 2))
-    distances = _surface_distances(result) if result.obstacles and len(result.path) else None
+    uav_points = _uav_at_iterations(result)
+    distances = _surface_distances(result) if result.obstacles else None
     trail, = ax.plot([], [], color="tab:orange", lw=1.5, label="UAV path")
     uav, = ax.plot([], [], "o", color="tab:orange", ms=5)
     discs = []
