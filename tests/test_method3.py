@@ -186,7 +186,7 @@ def test_bezier_is_c1_and_interpolates(degree):
     grid = np.zeros((30, 30, 30), dtype=bool)
     w = np.array([[0, 0, 0], [10, 2, 5], [12, 20, 5], [25, 22, 20], [28, 5, 10]], dtype=float)
     b = p3.bezier(grid, w, degree=degree)
-    assert b.status == "smooth" and b.collision_free
+    assert b.outcome == "smooth" and b.collision_free
     assert b.controls.shape == (4, degree + 1, 3)
     assert_c1(b)
     for p in w:
@@ -223,7 +223,7 @@ def test_bezier_falls_back_to_the_polyline_and_says_so():
     grid[5, 5] = True
     w = [[0.0, 5.0], [9.0, 5.0]]
     b = p3.bezier(grid, w, max_rounds=2)
-    assert b.status == "polyline" and not b.collision_free
+    assert b.outcome == "polyline" and not b.collision_free
     np.testing.assert_array_equal(b.points, w)
 
 
@@ -280,3 +280,11 @@ def test_movingai_report_on_the_simple_map(movingai):
     assert row[0] == "Simple" and row[1] == row[2] == 6
     assert row[3] >= -1e-9 and row[5] >= row[3]
     assert row[-1] < 1e-6  # optimal A* reproduces the published optima
+
+
+def test_an_option_a_planner_does_not_take_names_the_planner_and_its_options():
+    grid = np.zeros((8, 8, 4), dtype=bool)
+    with pytest.raises(TypeError, match=r"options: ants not accepted by the 'astar' planner \(astar_adaptive\); accepted: w_max"):
+        p3.plan_3d(grid, (0, 0, 0), (7, 7, 3), "astar", ants=3)
+    with pytest.raises(TypeError, match="accepted: .*max_samples"):
+        p3.mission_3d(grid, [(0, 0, 0), (7, 7, 3)], "rrt", beta=2)

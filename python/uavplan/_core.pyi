@@ -1,16 +1,40 @@
 """Type stubs of the Rust core (uavplan._core). Hand-written; keep in sync with src/py/."""
 from collections.abc import Sequence
-from typing import Any, Optional
+from typing import Any, Optional, final
 
 import numpy as np
 import numpy.typing as npt
 
-ArrayLike = Any
+__all__ = [
+    "OccupancyGrid",
+    "search",
+    "search_many",
+    "line_of_sight",
+    "path_length",
+    "turning_angle",
+    "squared_distance_to_obstacles",
+    "prune_floyd",
+    "bspline",
+    "paper_terrain",
+    "paper_terrain_surface",
+    "paper_terrain_points",
+    "rrt",
+    "aco",
+    "bezier",
+    "polyline_optimise",
+    "apf_field",
+    "fusion_run",
+    "validate_fusion_config",
+    "segment_clearances",
+]
 
+_ArrayLike = Any
+
+@final
 class OccupancyGrid:
     """A 2D or 3D occupancy grid indexed [x, y] / [x, y, z]; nonzero = blocked."""
 
-    def __new__(cls, array: ArrayLike) -> OccupancyGrid: ...
+    def __new__(cls, array: _ArrayLike) -> OccupancyGrid: ...
     @property
     def shape(self) -> tuple[int, ...]: ...
     @property
@@ -22,108 +46,115 @@ class OccupancyGrid:
     def inflate(self, radius: float) -> OccupancyGrid: ...
 
 # (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
-RawResult = tuple[str, npt.NDArray[np.int64], float, int, int, float, float, float, bool, int]
+_RawResult = tuple[str, npt.NDArray[np.int64], float, int, int, float, float, float, bool, int]
+
+# weight, w_max, w_min: None means 1.0, 2.0, 1.0.
 
 def search(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     start: Sequence[int],
     goal: Sequence[int],
     *,
     heuristic: str = "octile",
     weighting: str = "constant",
-    weight: float = 1.0,
+    weight: Optional[float] = None,
     obstacle_factor: bool = True,
     dynamic_weight: bool = True,
-    w_max: float = 2.0,
-    w_min: float = 1.0,
+    w_max: Optional[float] = None,
+    w_min: Optional[float] = None,
     max_iterations: Optional[int] = None,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
     neighborhood: str = "full",
-) -> RawResult: ...
+) -> _RawResult: ...
 def search_many(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     starts: Sequence[Sequence[int]],
     goals: Sequence[Sequence[int]],
     *,
     heuristic: str = "octile",
     weighting: str = "constant",
-    weight: float = 1.0,
+    weight: Optional[float] = None,
     obstacle_factor: bool = True,
     dynamic_weight: bool = True,
-    w_max: float = 2.0,
-    w_min: float = 1.0,
+    w_max: Optional[float] = None,
+    w_min: Optional[float] = None,
     max_iterations: Optional[int] = None,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
     neighborhood: str = "full",
-) -> list[RawResult]: ...
-def line_of_sight(grid: ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
+) -> list[_RawResult]: ...
+def line_of_sight(grid: _ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
 def path_length(path: npt.NDArray[np.float64]) -> float: ...
 def turning_angle(path: npt.NDArray[np.float64]) -> float: ...
-def squared_distance_to_obstacles(grid: ArrayLike) -> npt.NDArray[np.float32]: ...
+def squared_distance_to_obstacles(grid: _ArrayLike) -> npt.NDArray[np.float32]: ...
 def prune_floyd(
-    grid: ArrayLike, path: npt.NDArray[np.float64], corner_cutting: bool = False, clearance: float = 0.0
+    grid: _ArrayLike, path: npt.NDArray[np.float64], corner_cutting: bool = False, clearance: float = 0.0
 ) -> npt.NDArray[np.float64]: ...
 
-# (points, control_points, collision_free, repairs, fallback, length, max_curvature)
+# (points, control_points, collision_free, repairs, fallback, length, max_curvature,
+#  max_chord_deviation)
 def bspline(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     waypoints: npt.NDArray[np.float64],
     samples_per_segment: int = 20,
     corner_cutting: bool = False,
     clearance: float = 0.0,
     max_repairs: int = 50,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float]: ...
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float, float]: ...
 
-# Method 2 (uavplan.fusion wraps these; ``config`` is a uavplan.fusion.FusionConfig).
+# Method 2 (uavplan.methods.fusion wraps these; ``config`` is a uavplan.methods.fusion.FusionConfig).
 def validate_fusion_config(config: Any) -> None: ...
 def polyline_optimise(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     path: npt.NDArray[np.float64],
     safety_distance: float = 4.0,
     sample_interval: float = 0.25,
     clearance: float = 1.0,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def segment_clearances(
-    grid: ArrayLike, path: npt.NDArray[np.float64], cap: float = ...
+    grid: _ArrayLike, path: npt.NDArray[np.float64], cap: float = ...
 ) -> npt.NDArray[np.float64]: ...
 
 # (potential, force, attraction, repulsion)
 def apf_field(
-    grid: ArrayLike, q: Sequence[float], target: Sequence[float], obstacles: npt.NDArray[np.float64], config: Any
+    grid: _ArrayLike, q: Sequence[float], target: Sequence[float], obstacles: npt.NDArray[np.float64], config: Any
 ) -> tuple[float, npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 
 # (plan, outcomes): plan = (status, grid path, expanded, generated, elapsed_s, stages or None);
-# each outcome = (status, trajectory, times, iterations, path_length, min_clearance_cells,
-# min_clearance_obstacles, apf_activations, apf_iterations, local_minima, oscillations, escapes,
-# escape_failures, collisions, obstacle_positions, elapsed_s)
+# each outcome = (status "found" | "budget_exhausted" | "no_path", trajectory, times, iterations,
+# path_length, min_clearance_cells, min_clearance_obstacles, apf_activations, apf_iterations,
+# local_minima, oscillations, escapes, escape_failures, collisions, obstacle_positions, elapsed_s)
 def fusion_run(
-    grid: ArrayLike, start: Sequence[int], goal: Sequence[int], scenarios: Sequence[Sequence[Any]], config: Any
+    grid: _ArrayLike, start: Sequence[int], goal: Sequence[int], scenarios: Sequence[Sequence[Any]], config: Any
 ) -> tuple[tuple[Any, ...], list[tuple[Any, ...]]]: ...
 
-# Method 3 (uavplan.terrain and uavplan.planners3d wrap these).
+# Method 3 (uavplan.maps.terrain and uavplan.methods.terrain_3d wrap these).
 def paper_terrain(k: int, size: int = 500, no_fly: bool = True) -> OccupancyGrid: ...
 def paper_terrain_surface(
     k: int, size: int = 500
 ) -> tuple[npt.NDArray[np.float64], list[tuple[float, float, float, float]]]: ...
 def paper_terrain_points(size: int = 500) -> tuple[list[list[int]], list[list[int]]]: ...
+# (status, path, cost, samples, tree_size, examined, accepted, elapsed_s, seed, memory_bytes,
+#  stopped_by "goal" | "budget" | "time_limit")
 def rrt(
-    grid: ArrayLike,
-    start: Sequence[float],
-    goal: Sequence[float],
+    grid: _ArrayLike,
+    start: Sequence[int],
+    goal: Sequence[int],
     *,
     variant: str = "rrt",
     step: float = 20.0,
     goal_bias: float = 0.05,
     max_samples: int = 200000,
-    time_limit_s: float = 60.0,
+    time_limit_s: Optional[float] = None,
     seed: int = 0,
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
-) -> tuple[str, npt.NDArray[np.float64], float, int, int, int, int, float, int, int]: ...
+) -> tuple[str, npt.NDArray[np.float64], float, int, int, int, int, float, int, int, str]: ...
+# (status, path, cost, (iterations, best_iteration, walks, arrivals, steps),
+#  (examined, feasible, accepted), elapsed_s, seed, memory_bytes, stopped_by "budget" | "time_limit")
 def aco(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     start: Sequence[int],
     goal: Sequence[int],
     *,
@@ -135,16 +166,20 @@ def aco(
     q: float = 1.0,
     visibility: str = "detour",
     max_steps: Optional[int] = None,
-    time_limit_s: float = 60.0,
+    time_limit_s: Optional[float] = None,
     seed: int = 0,
     corner_cutting: bool = False,
-) -> tuple[str, npt.NDArray[np.int64], float, tuple[int, int, int, int, int], tuple[int, int, int], float, int, int]: ...
+) -> tuple[
+    str, npt.NDArray[np.int64], float, tuple[int, int, int, int, int], tuple[int, int, int], float, int, int, str
+]: ...
+# (status, points, joints, controls, durations, rounds, inserted, collision_free, length,
+#  max_chord_deviation)
 def bezier(
-    grid: ArrayLike,
+    grid: _ArrayLike,
     waypoints: npt.NDArray[np.float64],
     *,
     degree: int = 3,
     spacing: float = 0.5,
     corner_cutting: bool = False,
     max_rounds: int = 30,
-) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float]: ...
+) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float, float]: ...

@@ -39,7 +39,9 @@ class SmoothResult:
     collides. ``repairs`` counts the refits. ``length`` is the polyline length of ``points``.
     ``max_curvature`` (1/cells) is the largest analytic curvature ``|P' x P''| / |P'|^3`` at the
     samples of curved segments; it is ``inf`` when a sharp corner turns, or when a fallback
-    polyline does.
+    polyline does. ``max_chord_deviation`` (cells) bounds how far the continuous curve strays
+    from the polyline through ``points``: the collision check covers that polyline, so the
+    curve's clearance is at least the polyline's minus this bound (0 for a fallback).
     """
 
     points: np.ndarray = field(repr=False)
@@ -49,6 +51,7 @@ class SmoothResult:
     fallback: bool
     length: float
     max_curvature: float
+    max_chord_deviation: float
 
 
 def prune_floyd(
@@ -97,7 +100,10 @@ def bspline(
     segments whose control points all lie on one leg is a straight piece of that leg and is
     sampled evenly along it (keeping only its end points if rounding would make the interior
     samples collide). Every consecutive pair of returned points is checked with
-    :func:`uavplan.line_of_sight`.
+    :func:`uavplan.line_of_sight`: the guarantee is on the returned samples and the straight
+    segments between them; the continuous curve lies within ``max_chord_deviation`` cells of
+    those segments (a bound from the control points' second differences, reported in the result),
+    so it keeps that much less clearance than the sampled path at worst.
 
     Repair: where the samples collide, the corners shaping the offending segments are flanked by
     control points on their legs at 1/4, 1/8, ... 1/2048 of the leg, which pulls the curve onto
@@ -117,10 +123,10 @@ def bspline(
         clearance=real("clearance", clearance),
         max_repairs=_as_int("max_repairs", max_repairs),
     )
-    points, control, collision_free, repairs, fallback, length, max_curvature = raw
+    points, control, collision_free, repairs, fallback, length, max_curvature, deviation = raw
     points.flags.writeable = False
     control.flags.writeable = False
-    return SmoothResult(points, control, collision_free, repairs, fallback, length, max_curvature)
+    return SmoothResult(points, control, collision_free, repairs, fallback, length, max_curvature, deviation)
 
 
 def _as_int(what: str, value: Any) -> int:

@@ -33,7 +33,10 @@ def astar(
     ``grid`` is an :class:`OccupancyGrid` or an array indexed ``[x, y]`` / ``[x, y, z]``,
     nonzero = blocked. Steps cost 1, sqrt 2, sqrt 3. Without ``corner_cutting`` a diagonal step
     needs every cell of its bounding box free (the MovingAI rule). ``weight > 1`` gives weighted
-    A* (cost at most ``weight`` times the optimum). ``max_expansions`` bounds the work; reaching
+    A* (cost at most ``weight`` times the optimum). ``heuristic``: "octile" (default),
+    "euclidean", "chebyshev" and "zero" (Dijkstra) never overestimate, so with ``weight=1`` the
+    path is a shortest one; "manhattan" overestimates diagonal moves (it is not admissible with
+    8/26 neighbours), so its path can be longer than the shortest. ``max_expansions`` bounds the work; reaching
     it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
     interpreter is released during the search.
     """

@@ -246,7 +246,10 @@ mod tests {
         let e = plan_global(&g, &[0, 0], &[19, 0], &cfg, &mut Workspace::default())
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("sample_interval: ") && e.contains("190000000"), "{e}");
+        assert!(
+            e.starts_with("sample_interval: ") && e.contains("190000000"),
+            "{e}"
+        );
     }
 
     #[test]

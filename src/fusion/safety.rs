@@ -22,7 +22,12 @@ pub(super) enum Choice {
 impl Sim<'_> {
     /// Minimum over the motion and obstacles of the distance to a disc's surface (linear
     /// motion of both within each piece of the motion); infinite without obstacles.
-    pub(super) fn separations(&self, motion: &[(Point, f64)], c0: &[Point], c1: &[Point]) -> Vec<f64> {
+    pub(super) fn separations(
+        &self,
+        motion: &[(Point, f64)],
+        c0: &[Point],
+        c1: &[Point],
+    ) -> Vec<f64> {
         self.tracks
             .iter()
             .enumerate()

@@ -423,7 +423,10 @@ mod tests {
             ..FusionConfig::default()
         };
         let out = simulate(&g, &plan(&g, [0, 0], [9, 9], &cfg), &[], &cfg).unwrap();
-        assert_eq!((out.status, out.iterations), (FusionStatus::BudgetExhausted, 5));
+        assert_eq!(
+            (out.status, out.iterations),
+            (FusionStatus::BudgetExhausted, 5)
+        );
         assert_eq!(out.status.as_str(), "budget_exhausted");
         assert_eq!(FusionStatus::Found.as_str(), "found");
     }

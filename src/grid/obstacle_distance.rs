@@ -312,7 +312,8 @@ mod tests {
         assert!((got - brute(far)).abs() <= 1e-9 * got, "{got}");
         // A segment crossing the grid from far away: pieces inside, one piece per outside part.
         let (a, b) = (Point::new(-1e12, 4.0), Point::new(1e12, 4.0));
-        assert_eq!(s.pieces(a, b).len(), 10);
+        // 8 cells of grid in 2e12 of segment: 8 pieces (9 after rounding) and the two outside.
+        assert!((10..=11).contains(&s.pieces(a, b).len()));
         assert_eq!(s.segment_clearance(a, b, f64::INFINITY), 0.5);
         let outside = (Point::new(-1e12, -50.0), Point::new(1e12, -40.0));
         assert_eq!(s.pieces(outside.0, outside.1), vec![(0.0, 1.0)]);

@@ -55,7 +55,7 @@ impl OccupancyGrid {
                 shape.len()
             ));
         }
-        if shape.iter().any(|&n| n == 0) {
+        if shape.contains(&0) {
             return Err(invalid!(
                 "grid: every axis must have at least one cell, got shape {shape:?}"
             ));

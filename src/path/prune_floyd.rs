@@ -160,8 +160,8 @@ fn shortcut_from_goal(keep: &[usize], sees: &impl Fn(usize, usize) -> bool) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::test_grids::grid2;
     use crate::grid::distance::inflate;
+    use crate::grid::test_grids::grid2;
     use proptest::prelude::*;
 
     fn p2(x: f64, y: f64) -> [f64; 3] {

@@ -8,9 +8,9 @@ use crate::fusion::{
     plan_global, simulate_many, FusionConfig, FusionOutcome, GlobalPlan, Motion, MovingObstacle,
 };
 use crate::grid::ObstacleDistance;
-use crate::CoreError;
 use crate::path::polyline::{polyline_optimise as optimise, PolylineOptions};
 use crate::search::Heuristic;
+use crate::CoreError;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -360,12 +360,13 @@ pub fn fusion_run<'py>(
     let scenarios = self::scenarios(scenarios)?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let (plan, outcomes) = py.detach(|| {
-        let plan = pool.with(|ws| plan_global(grid, &s, &t, &cfg, ws))?;
-        let outcomes = simulate_many(grid, &plan, &scenarios, &cfg);
-        Ok::<_, CoreError>((plan, outcomes))
-    })
-    .map_err(polyline_error)?;
+    let (plan, outcomes) = py
+        .detach(|| {
+            let plan = pool.with(|ws| plan_global(grid, &s, &t, &cfg, ws))?;
+            let outcomes = simulate_many(grid, &plan, &scenarios, &cfg);
+            Ok::<_, CoreError>((plan, outcomes))
+        })
+        .map_err(polyline_error)?;
     let many = outcomes.len() > 1;
     let list = PyList::empty(py);
     for (i, o) in outcomes.into_iter().enumerate() {

@@ -37,7 +37,7 @@ pub fn prune_floyd<'py>(
 }
 
 /// Cubic B-spline smoothing of (N, d) float64 waypoints. Returns (points, control_points,
-/// collision_free, repairs, fallback, length, max_curvature).
+/// collision_free, repairs, fallback, length, max_curvature, max_chord_deviation).
 #[pyfunction]
 #[pyo3(signature = (grid, waypoints, samples_per_segment=20, corner_cutting=false,
     clearance=0.0, max_repairs=50))]
@@ -82,6 +82,7 @@ pub fn bspline<'py>(
         s.fallback,
         s.length,
         s.max_curvature,
+        s.max_chord_deviation,
     )
         .into_pyobject(py)
 }

@@ -1,6 +1,6 @@
 //! Bindings of method 3: the paper's 3D terrain maps, the RRT and ACO baselines, and
 //! piecewise Bezier smoothing. Each call validates, releases the interpreter, and returns a
-//! plain tuple that `uavplan.planners3d` wraps in a frozen result.
+//! plain tuple that `uavplan.methods.terrain_3d` wraps in a frozen result.
 use super::convert::{cell, path_points, rows_array};
 use super::grid::PyOccupancyGrid;
 use crate::grid::terrain::{self, Terrain};
@@ -192,7 +192,7 @@ pub fn aco<'py>(
 
 /// Piecewise Bezier smoothing of (N, d) float64 waypoints. Returns (status, points (M, d),
 /// joints (J, d), controls (P, degree + 1, d), durations (P,), rounds, inserted,
-/// collision_free, length).
+/// collision_free, length, max_chord_deviation).
 #[pyfunction]
 #[pyo3(signature = (grid, waypoints, *, degree=3, spacing=0.5, corner_cutting=false, max_rounds=30))]
 pub fn bezier<'py>(
@@ -237,6 +237,7 @@ pub fn bezier<'py>(
         o.inserted,
         o.collision_free,
         o.length,
+        o.max_chord_deviation,
     )
         .into_pyobject(py)
 }

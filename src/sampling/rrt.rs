@@ -16,10 +16,10 @@
 //! Search return rate counts: every candidate vertex tested (each extension's new point and
 //! each goal connection) is `examined`; each that passed the collision check and joined the
 //! tree is `accepted`.
-use crate::rng::Rng;
 use crate::error::Result;
 use crate::grid::{line_of_sight, OccupancyGrid};
 use crate::invalid;
+use crate::rng::Rng;
 use crate::search::{check_time_limit, SearchStatus, StopReason};
 use std::time::Instant;
 
@@ -495,7 +495,10 @@ mod tests {
             match variant {
                 RrtVariant::Rrt => assert_eq!(a.stopped_by, StopReason::Goal),
                 RrtVariant::RrtStar => {
-                    assert_eq!((a.stopped_by, a.samples), (StopReason::Budget, o.max_samples))
+                    assert_eq!(
+                        (a.stopped_by, a.samples),
+                        (StopReason::Budget, o.max_samples)
+                    )
                 }
             }
             // Around the wall's end at y = 23.5: at least 2 * hypot(13, 21.5).
@@ -594,7 +597,9 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(
-            e.starts_with("max_samples") && e.contains("10000000") && e.contains(&u64::MAX.to_string()),
+            e.starts_with("max_samples")
+                && e.contains("10000000")
+                && e.contains(&u64::MAX.to_string()),
             "{e}"
         );
         assert!(rrt(&grid, &[5, 0], &[9, 9], &o).is_err());

@@ -319,13 +319,10 @@ mod tests {
         let mut dist = vec![f64::INFINITY; grid.cell_count()];
         let mut done = vec![false; grid.cell_count()];
         dist[id(s)] = 0.0;
-        loop {
-            let Some(u) = (0..dist.len())
-                .filter(|&i| !done[i] && dist[i].is_finite())
-                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-            else {
-                break;
-            };
+        while let Some(u) = (0..dist.len())
+            .filter(|&i| !done[i] && dist[i].is_finite())
+            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+        {
             done[u] = true;
             let p = [
                 (u / (dims[1] * dims[2])) as i64,

@@ -9,8 +9,8 @@ pub mod weighting;
 mod workspace;
 
 pub use astar::{astar, astar_many, SearchOptions, SearchOutcome};
-pub use status::{check_time_limit, SearchStatus, StopReason};
 pub use heuristic::Heuristic;
 pub use neighborhood::Neighborhood;
+pub use status::{check_time_limit, SearchStatus, StopReason};
 pub use weighting::Weighting;
 pub use workspace::{Workspace, WorkspacePool};

@@ -203,7 +203,7 @@ impl<E: Copy + Keyed> OpenList<E> {
         let mut next = std::mem::take(&mut self.buckets[self.current]);
         self.pending -= next.len();
         // Stable: equal f keep their push order, so the latest pushed pops first.
-        next.sort_by(|a, b| b.key_bits().cmp(&a.key_bits()));
+        next.sort_by_key(|e| std::cmp::Reverse(e.key_bits()));
         let mut distinct = 0usize;
         for e in next.iter().copied() {
             match self.levels.last_mut() {
@@ -269,7 +269,7 @@ mod tests {
             x ^= x >> 7;
             x ^= x << 17;
             if round % 4 != 3 {
-                let k = if x % 3 == 0 {
+                let k = if x.is_multiple_of(3) {
                     floor.saturating_sub(x % 5000)
                 } else {
                     floor + x % 3000

@@ -15,7 +15,12 @@
 //!   C1 with free tangents needs degree >= 3; cubic is the default.
 //! - The curve is sampled every `spacing` cells of control-polygon length; the returned
 //!   polyline is the samples, and it is what is collision-checked (`line_of_sight` between
-//!   consecutive samples).
+//!   consecutive samples). The guarantee is about those samples; the continuous curve stays
+//!   within `max_chord_deviation` of them. A piece of degree n sampled at u = j/m has
+//!   p''(u) = n(n-1) Σ_i Δ²P_i B_{i,n-2}(u), so |p''| <= n(n-1) max_i |P_i - 2 P_{i+1} + P_{i+2}|
+//!   and each chord (step 1/m in u) is within n(n-1) max|Δ²P| / (8 m^2) of the curve over it
+//!   (linear interpolation error h^2/8 max|p''|). Inflate the grid by that bound to make the
+//!   curve itself collision-free.
 //! - Repair, per colliding piece: halve the tensions at its two joints (pulling P_1 and
 //!   P_{n-1} toward the polyline) for two rounds, then insert the chord's midpoint as a new
 //!   joint (tangent along the chord), and refit; a piece whose tensions reach zero is its
@@ -97,6 +102,10 @@ pub struct BezierPath {
     /// Whether every consecutive pair of `points` passes `line_of_sight`.
     pub collision_free: bool,
     pub length: f64,
+    /// Upper bound (cells) on the distance from the continuous curve to `points`: the largest
+    /// n(n-1) max|Δ²P| / (8 m^2) over the pieces (module documentation); 0 for a single point
+    /// and the `Polyline` fallback, whose curve is `points` itself.
+    pub max_chord_deviation: f64,
 }
 
 /// The Bernstein polynomial B_{i,n}(u) = C(n, i) u^i (1 - u)^(n - i).
@@ -185,8 +194,9 @@ pub fn pieces(
     (controls, durations)
 }
 
-/// Samples of one piece, every `spacing` of its control-polygon length, both ends included.
-fn sample(ctrl: &[[f64; 3]], spacing: f64) -> Vec<[f64; 3]> {
+/// Samples of one piece, every `spacing` of its control-polygon length, both ends included,
+/// and the bound n(n-1) max|Δ²P| / (8 m^2) on the curve's distance from their chords.
+fn sample(ctrl: &[[f64; 3]], spacing: f64) -> (Vec<[f64; 3]>, f64) {
     let polygon = path_length(ctrl);
     let m = ((polygon / spacing).ceil() as usize).max(1);
     let mut out: Vec<[f64; 3]> = (0..=m)
@@ -194,7 +204,17 @@ fn sample(ctrl: &[[f64; 3]], spacing: f64) -> Vec<[f64; 3]> {
         .collect();
     out[0] = ctrl[0];
     out[m] = ctrl[ctrl.len() - 1];
-    out
+    let n = ctrl.len().saturating_sub(1) as f64;
+    let second = ctrl
+        .windows(3)
+        .map(|p| {
+            (0..3)
+                .map(|k| (p[0][k] - 2.0 * p[1][k] + p[2][k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .fold(0.0, f64::max);
+    (out, n * (n - 1.0) * second / (8.0 * (m * m) as f64))
 }
 
 /// Checks that `spacing` keeps the samples of a curve through `joints` waypoints along a
@@ -277,6 +297,7 @@ pub fn bezier(
             rounds: 0,
             inserted: 0,
             length: 0.0,
+            max_chord_deviation: 0.0,
         });
     }
     check_spacing(opts.spacing, path_length(&joints), joints.len())?;
@@ -285,8 +306,8 @@ pub fn bezier(
     let mut inserted = 0;
     for round in 0..=opts.max_rounds {
         let (controls, durations) = pieces(&joints, &tension, opts.degree);
-        let samples: Vec<Vec<[f64; 3]>> =
-            controls.iter().map(|c| sample(c, opts.spacing)).collect();
+        let (samples, deviations): (Vec<Vec<[f64; 3]>>, Vec<f64>) =
+            controls.iter().map(|c| sample(c, opts.spacing)).unzip();
         let bad: Vec<bool> = samples.iter().map(|s| !clear(grid, s, cc)).collect();
         if !bad.contains(&true) {
             let mut points = samples[0].clone();
@@ -307,6 +328,7 @@ pub fn bezier(
                 rounds: round,
                 inserted,
                 collision_free: true,
+                max_chord_deviation: deviations.into_iter().fold(0.0, f64::max),
             });
         }
         if round == opts.max_rounds {
@@ -361,12 +383,14 @@ pub fn bezier(
         durations: Vec::new(),
         rounds: opts.max_rounds,
         inserted,
+        max_chord_deviation: 0.0,
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
     fn derivative_at(ctrl: &[[f64; 3]], d: f64, end: bool) -> Vector3<f64> {
         let n = (ctrl.len() - 1) as f64;
@@ -455,6 +479,101 @@ mod tests {
         assert_eq!(s.status, BezierStatus::Polyline);
         assert!(!s.collision_free);
         assert_eq!(s.points, w.to_vec());
+    }
+
+    /// Largest distance from the pieces of `s`, evaluated `dense` times each, to `s.points`.
+    fn dense_deviation(s: &BezierPath, dense: usize) -> f64 {
+        let to_segment = |p: Vector3<f64>, a: [f64; 3], b: [f64; 3]| {
+            let (a, b) = (Vector3::from(a), Vector3::from(b));
+            let d = b - a;
+            let t = if d.norm_squared() > 0.0 {
+                ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p - (a + d * t)).norm()
+        };
+        let mut worst = 0.0f64;
+        for ctrl in &s.controls {
+            for j in 0..=dense {
+                let p = Vector3::from(evaluate(ctrl, j as f64 / dense as f64));
+                let d = s
+                    .points
+                    .windows(2)
+                    .map(|w| to_segment(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn the_chord_deviation_bound_holds_and_shrinks_with_the_spacing() {
+        let grid = OccupancyGrid::empty(&[30, 30, 30]).unwrap();
+        let w = [
+            [0.0, 0.0, 0.0],
+            [10.0, 2.0, 5.0],
+            [12.0, 20.0, 5.0],
+            [25.0, 22.0, 20.0],
+        ];
+        let coarse = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+        let worst = dense_deviation(&coarse, 2000);
+        assert!(
+            worst > 0.0 && worst <= coarse.max_chord_deviation,
+            "{worst}"
+        );
+        let fine = BezierOptions {
+            spacing: 0.25,
+            ..Default::default()
+        };
+        let f = bezier(&grid, &w, &fine).unwrap();
+        let ratio = coarse.max_chord_deviation / f.max_chord_deviation;
+        assert!((3.5..=4.5).contains(&ratio), "{ratio}");
+        let one = bezier(&grid, &w[..1], &BezierOptions::default()).unwrap();
+        assert_eq!(one.max_chord_deviation, 0.0);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Property: the pieces, evaluated densely, never leave the returned polyline by more
+        /// than `max_chord_deviation`, for every degree and after repairs.
+        #[test]
+        fn the_curve_stays_within_the_bound_of_the_samples(
+            seed in any::<u64>(),
+            degree in 3usize..7,
+            spacing in 0.2f64..2.0,
+            density in 0u64..25,
+        ) {
+            let n = 16;
+            let mut x = seed | 1;
+            let mut rnd = move || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x
+            };
+            let flags: Vec<bool> = (0..n * n).map(|_| rnd() % 100 < density).collect();
+            let grid = OccupancyGrid::from_blocked(&[n, n], flags).unwrap();
+            let mut w: Vec<[f64; 3]> = vec![];
+            for _ in 0..10 {
+                let c = [(rnd() % n as u64) as f64, (rnd() % n as u64) as f64, 0.0];
+                if !grid.is_blocked([c[0] as i64, c[1] as i64, 0])
+                    && w.last().is_none_or(|&p| p != c && line_of_sight(&grid, p, c, false))
+                {
+                    w.push(c);
+                }
+            }
+            prop_assume!(w.len() >= 2);
+            let o = BezierOptions { degree, spacing, ..Default::default() };
+            let s = bezier(&grid, &w, &o).unwrap();
+            prop_assume!(s.status != BezierStatus::Polyline);
+            let worst = dense_deviation(&s, 400);
+            prop_assert!(
+                worst <= s.max_chord_deviation + 1e-9,
+                "{} > {}", worst, s.max_chord_deviation
+            );
+        }
     }
 
     #[test]

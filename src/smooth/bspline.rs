@@ -19,6 +19,12 @@
 //!   collide). A two-waypoint input is therefore the straight segment.
 //! - The returned polyline (the samples) is what is collision-checked: every pair of consecutive
 //!   samples must pass `line_of_sight` on the given grid (pass an inflated grid for clearance).
+//!   The guarantee is about those samples; the continuous curve between two of them stays
+//!   within `max_chord_deviation` of their chord. With C(t) the segment above, C''(t) =
+//!   (1 - t)(P0 - 2 P1 + P2) + t (P1 - 2 P2 + P3) is linear in t, so on a chord over
+//!   [t0, t0 + h] (h = 1/s) the curve is within h^2/8 max(|C''(t0)|, |C''(t0 + h)|) of the chord
+//!   (linear interpolation error), at most max|Δ²P| / (8 s^2). Straight runs lie on their leg
+//!   (deviation 0). Inflate the grid by that bound to make the curve itself collision-free.
 //! - Repair (see `repair`): where samples collide, control points are added on the legs next to
 //!   the responsible corners, then those corners are made sharp, refitting each time, up to
 //!   `max_repairs` refits; if it still collides, the waypoint polyline itself is returned with
@@ -78,6 +84,10 @@ pub struct Smoothed {
     pub length: f64,
     /// Largest curvature at the samples (1 / cells).
     pub max_curvature: f64,
+    /// Upper bound (cells) on the distance from the continuous curve to `points`: the largest
+    /// h^2/8 max|C''| over the chords (module documentation); 0 for a straight curve, a
+    /// single point and a fallback, whose curve is `points` itself.
+    pub max_chord_deviation: f64,
 }
 
 /// The paper's basis matrix, (1/6) [[-1,3,-3,1],[3,-6,3,0],[-3,0,3,0],[1,4,1,0]] (rows multiply
@@ -141,6 +151,7 @@ pub fn bspline(
             fallback: false,
             length: 0.0,
             max_curvature: 0.0,
+            max_chord_deviation: 0.0,
         });
     }
     let mut poly = ControlPolygon::new(&w);
@@ -169,6 +180,7 @@ pub fn bspline(
                 } else {
                     curve.max_curvature
                 },
+                max_chord_deviation: curve.max_deviation,
             });
         }
         if repairs >= opts.max_repairs {
@@ -209,6 +221,7 @@ pub fn bspline(
         repairs,
         fallback: true,
         max_curvature: if turns { f64::INFINITY } else { 0.0 },
+        max_chord_deviation: 0.0,
     })
 }
 
@@ -244,14 +257,32 @@ impl Segment {
         [0, 1, 2].map(|k| self.fixed[k].unwrap_or(v[k]))
     }
 
+    /// P'(t).
+    fn velocity(&self, t: f64) -> Vector3<f64> {
+        let v = RowVector4::new(3.0 * t * t, 2.0 * t, 1.0, 0.0) * self.coeff;
+        Vector3::new(v[0], v[1], v[2])
+    }
+
+    /// P''(t) = (1 - t)(P0 - 2 P1 + P2) + t (P1 - 2 P2 + P3).
+    fn acceleration(&self, t: f64) -> Vector3<f64> {
+        let a = RowVector4::new(6.0 * t, 2.0, 0.0, 0.0) * self.coeff;
+        Vector3::new(a[0], a[1], a[2])
+    }
+
+    /// Bound on the distance between the curve over [t0, t1] and the chord of its ends:
+    /// (t1 - t0)^2 / 8 max|P''|, the maximum of the linear |P''| taken at an end.
+    fn chord_deviation(&self, t0: f64, t1: f64) -> f64 {
+        let h = t1 - t0;
+        h * h / 8.0
+            * self
+                .acceleration(t0)
+                .norm()
+                .max(self.acceleration(t1).norm())
+    }
+
     /// Analytic curvature |P' x P''| / |P'|^3, or None where the speed vanishes.
     fn curvature(&self, t: f64) -> Option<f64> {
-        let d1 = RowVector4::new(3.0 * t * t, 2.0 * t, 1.0, 0.0) * self.coeff;
-        let d2 = RowVector4::new(6.0 * t, 2.0, 0.0, 0.0) * self.coeff;
-        let (d1, d2) = (
-            Vector3::new(d1[0], d1[1], d1[2]),
-            Vector3::new(d2[0], d2[1], d2[2]),
-        );
+        let (d1, d2) = (self.velocity(t), self.acceleration(t));
         let speed = d1.norm();
         let k = d1.cross(&d2).norm() / (speed * speed * speed);
         (speed > 0.0 && k.is_finite()).then_some(k)
@@ -259,11 +290,13 @@ impl Segment {
 }
 
 /// The sampled curve: its points, for each chord (consecutive pair) the range of segments it
-/// belongs to, and the largest curvature at the samples of curved segments.
+/// belongs to, the largest curvature at the samples of curved segments, and the bound on the
+/// curve's distance from its chords.
 struct Curve {
     points: Vec<[f64; 3]>,
     chords: Vec<(usize, usize)>,
     max_curvature: f64,
+    max_deviation: f64,
 }
 
 impl Curve {
@@ -278,6 +311,7 @@ impl Curve {
             points: vec![segments[0].point(0.0)],
             chords: Vec::with_capacity(nseg * s),
             max_curvature: 0.0,
+            max_deviation: 0.0,
         };
         let mut k = 0;
         while k < nseg {
@@ -288,6 +322,8 @@ impl Curve {
                     if j > 0 {
                         c.points.push(seg.point(t));
                         c.chords.push((k, k));
+                        let t0 = (j - 1) as f64 / s as f64;
+                        c.max_deviation = c.max_deviation.max(seg.chord_deviation(t0, t));
                     }
                     if let Some(kappa) = seg.curvature(t) {
                         c.max_curvature = c.max_curvature.max(kappa);
@@ -333,6 +369,7 @@ impl Curve {
 mod tests {
     use super::*;
     use crate::grid::test_grids::grid2;
+    use proptest::prelude::*;
 
     fn close(a: [f64; 3], b: [f64; 3]) -> bool {
         (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12)
@@ -574,6 +611,141 @@ mod tests {
             ..o
         };
         assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &most).is_ok());
+    }
+
+    /// Distance from `p` to the segment `a`-`b`.
+    fn to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+        let (p, a, b) = (Vector3::from(p), Vector3::from(a), Vector3::from(b));
+        let d = b - a;
+        let t = if d.norm_squared() > 0.0 {
+            ((p - a).dot(&d) / d.norm_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (p - (a + d * t)).norm()
+    }
+
+    /// Largest distance from the curve of `s`'s control points, sampled `dense` times per
+    /// segment, to the polyline `s.points`.
+    fn dense_deviation(s: &Smoothed, dense: usize) -> f64 {
+        let mut worst = 0.0f64;
+        for q in s.control_points.windows(4) {
+            let seg = Segment::new([q[0], q[1], q[2], q[3]]);
+            for j in 0..=dense {
+                let p = seg.point(j as f64 / dense as f64);
+                let d = s
+                    .points
+                    .windows(2)
+                    .map(|w| to_segment(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                worst = worst.max(d);
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn the_chord_deviation_bound_is_tight_on_a_parabola() {
+        // P0 - 2 P1 + P2 = P1 - 2 P2 + P3 = (0, -2): P'' is constant, the curve a parabola with
+        // its vertex at t = 0, where a chord is nearly perpendicular to P''.
+        let seg = Segment::new([
+            [0.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [3.0, -3.0, 0.0],
+        ]);
+        let s = 20;
+        let h = 1.0 / s as f64;
+        assert!((seg.chord_deviation(0.0, h) - h * h / 8.0 * 2.0).abs() < 1e-15);
+        let (a, b) = (seg.point(0.0), seg.point(h));
+        let actual = (0..=1000)
+            .map(|i| to_segment(seg.point(h * i as f64 / 1000.0), a, b))
+            .fold(0.0, f64::max);
+        assert!(actual <= seg.chord_deviation(0.0, h));
+        assert!(actual >= 0.99 * seg.chord_deviation(0.0, h), "{actual}");
+        // For a general segment: the per-chord bound holds and never exceeds max|Δ²P| / (8 s^2).
+        let general = Segment::new(P);
+        let d2 = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| {
+            Vector3::from(a) - 2.0 * Vector3::from(b) + Vector3::from(c)
+        };
+        let delta = d2(P[0], P[1], P[2]).norm().max(d2(P[1], P[2], P[3]).norm());
+        for j in 0..s {
+            let (t0, t1) = (j as f64 * h, (j + 1) as f64 * h);
+            let bound = general.chord_deviation(t0, t1);
+            assert!(bound <= delta / (8.0 * (s * s) as f64) + 1e-15);
+            let (a, b) = (general.point(t0), general.point(t1));
+            let actual = (0..=200)
+                .map(|i| to_segment(general.point(t0 + h * i as f64 / 200.0), a, b))
+                .fold(0.0, f64::max);
+            assert!(actual <= bound + 1e-12, "chord {j}: {actual} > {bound}");
+        }
+    }
+
+    #[test]
+    fn the_deviation_is_reported_and_zero_without_a_curve() {
+        let g = OccupancyGrid::empty(&[10, 10]).unwrap();
+        let w = [[1.0, 1.0, 0.0], [8.0, 1.0, 0.0], [8.0, 8.0, 0.0]];
+        let s = bspline(&g, &w, &BsplineOptions::default()).unwrap();
+        assert!(s.max_chord_deviation > 0.0 && s.max_chord_deviation < 0.05);
+        assert!(dense_deviation(&s, 400) <= s.max_chord_deviation);
+        let straight = bspline(&g, &w[..2], &BsplineOptions::default()).unwrap();
+        assert_eq!(straight.max_chord_deviation, 0.0);
+        // Four times the samples, a sixteenth of the bound.
+        let fine = BsplineOptions {
+            samples_per_segment: 80,
+            ..Default::default()
+        };
+        let f = bspline(&g, &w, &fine).unwrap();
+        assert!(
+            (f.max_chord_deviation * 16.0 - s.max_chord_deviation).abs()
+                < 0.2 * s.max_chord_deviation
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Property: the curve, sampled 8 times denser than the output, never leaves the
+        /// returned polyline by more than `max_chord_deviation`, repairs included.
+        #[test]
+        fn the_curve_stays_within_the_bound_of_the_samples(
+            seed in any::<u64>(),
+            n in 6usize..20,
+            density in 0u64..30,
+            samples in 1usize..12,
+            cc in any::<bool>(),
+        ) {
+            let mut x = seed | 1;
+            let mut rnd = move || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x
+            };
+            let flags: Vec<bool> = (0..n * n).map(|_| rnd() % 100 < density).collect();
+            let g = OccupancyGrid::from_blocked(&[n, n], flags).unwrap();
+            let mut w: Vec<[f64; 3]> = vec![];
+            for _ in 0..12 {
+                let c = [(rnd() % n as u64) as f64, (rnd() % n as u64) as f64, 0.0];
+                let ok = !g.is_blocked([c[0] as i64, c[1] as i64, 0])
+                    && w.last().is_none_or(|&p| line_of_sight(&g, p, c, cc));
+                if ok {
+                    w.push(c);
+                }
+            }
+            prop_assume!(w.len() >= 2);
+            let o = BsplineOptions {
+                samples_per_segment: samples,
+                corner_cutting: cc,
+                max_repairs: 1000,
+            };
+            let s = bspline(&g, &w, &o).unwrap();
+            prop_assume!(!s.fallback);
+            let worst = dense_deviation(&s, 8 * samples);
+            prop_assert!(
+                worst <= s.max_chord_deviation + 1e-9,
+                "{} > {}", worst, s.max_chord_deviation
+            );
+        }
     }
 
     /// Property: on random maps, smoothing a collision-free polyline through free cells never

@@ -350,7 +350,12 @@ pub fn aco(
     let max_steps = opts
         .max_steps
         .unwrap_or(chebyshev.saturating_mul(4).saturating_add(100));
-    check_work(opts.ants, opts.iterations, max_steps, opts.max_steps.is_none())?;
+    check_work(
+        opts.ants,
+        opts.iterations,
+        max_steps,
+        opts.max_steps.is_none(),
+    )?;
     let colony = Colony {
         cells: grid.cells(),
         mv: &mv,
@@ -523,7 +528,10 @@ mod tests {
             assert!(e.to_string().starts_with(name), "{e}");
         }
         let e = check_work(1000, 1000, 1001, false).unwrap_err().to_string();
-        assert!(e.contains("= 1001000000 ant steps") && e.contains("limit of 1000000000"), "{e}");
+        assert!(
+            e.contains("= 1001000000 ant steps") && e.contains("limit of 1000000000"),
+            "{e}"
+        );
         assert!(check_work(1000, 1000, 1000, false).is_ok());
     }
 

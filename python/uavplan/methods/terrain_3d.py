@@ -23,6 +23,7 @@ the search; the rate is accepted / examined.
 """
 from __future__ import annotations
 
+import inspect
 import math
 import time
 from collections.abc import Sequence
@@ -407,6 +408,16 @@ class Plan3D(_ReturnRate, Result):
 
 def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options: dict) -> tuple:
     """(planner result, raw path as float64, accepted, examined, work, memory, seed or None)."""
+    planner = {"astar": astar_adaptive, "rrt": rrt, "aco": aco}.get(method)
+    if planner is None:
+        raise ValueError(f"method: unknown planner {method!r}; accepted: {', '.join(METHODS)}")
+    names = [p for p in inspect.signature(planner).parameters if p not in ("grid", "start", "goal", "seed")]
+    unknown = sorted(set(options) - set(names))
+    if unknown:
+        raise TypeError(
+            f"options: {', '.join(unknown)} not accepted by the {method!r} planner ({planner.__name__}); "
+            f"accepted: {', '.join(names)}"
+        )
     if method == "astar":
         r = astar_adaptive(g, start, goal, **options)
         accepted, examined = astar_return_counts(r, g.ndim)
@@ -417,7 +428,6 @@ def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options:
     if method == "aco":
         r = aco(g, start, goal, seed=seed, **options)
         return r, r.path.astype(np.float64), r.accepted, r.examined, r.steps, r.memory_bytes, r.seed
-    raise ValueError(f"method: unknown planner {method!r}; accepted: {', '.join(METHODS)}")
 
 
 def _smooth(g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, spacing: float, corner_cutting: bool):
