@@ -667,3 +667,8 @@ def test_five_direction_keeps_the_goal_sector():
     r = core_search(grid, (4, 4), (4, 8), neighborhood="five")
     assert r.found and r.fallback_used
     assert any(y < 4 for _, y in r.path)  # the detour leaves southwards
+
+
+def test_occupancy_grid_has_a_class_docstring():
+    doc = uavplan.OccupancyGrid.__doc__ or ""
+    assert "[x, y]" in doc and "nonzero = blocked" in doc and "inflate" in doc

@@ -12,10 +12,17 @@ from pathlib import Path
 
 import pytest
 from uavplan import cli, experiments
-from uavplan.experiments import method1, method2, method3
-from uavplan.experiments import runner
+from uavplan.experiments import method1, method2, method3, runner
 from uavplan.experiments.claims import Claim, claims_markdown, decide, verdict
-from uavplan.experiments.table import MeanStd, Output, Progress, Report, Settings, Size, Table
+from uavplan.experiments.table import (
+    MeanStd,
+    Output,
+    Progress,
+    Report,
+    Settings,
+    Size,
+    Table,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED = ROOT / "docs" / "results" / "claims.json"

@@ -3,7 +3,6 @@ the formulas through the search, Table 1, the pipeline on the paper maps, and th
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import heapq
 import math
@@ -18,6 +17,7 @@ from pathcheck import assert_valid_grid_path, reference_cost
 from uavplan import _core, line_of_sight
 from uavplan.experiments import method1 as experiments
 from uavplan.experiments.table import Size
+from uavplan.maps.blocks import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
 from uavplan.methods import (
     PAPER_DIRECTIONS,
     Improvements,
@@ -28,7 +28,6 @@ from uavplan.methods import (
     traditional_2d,
 )
 from uavplan.metrics import path_length, turning_angle
-from uavplan.maps.blocks import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
 from uavplan.result import PlanResult
 
 PAPER_MAPS = [(size, kind) for kind in PAPER_KINDS for size in PAPER_SIZES]

@@ -4,31 +4,32 @@ from typing import Any, Optional, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import TypeAlias
 
 __all__ = [
     "OccupancyGrid",
+    "aco",
+    "apf_field",
+    "bezier",
+    "bspline",
+    "fusion_run",
+    "line_of_sight",
+    "paper_terrain",
+    "paper_terrain_points",
+    "paper_terrain_surface",
+    "path_length",
+    "polyline_optimise",
+    "prune_floyd",
+    "rrt",
     "search",
     "search_many",
-    "line_of_sight",
-    "path_length",
-    "turning_angle",
-    "squared_distance_to_obstacles",
-    "prune_floyd",
-    "bspline",
-    "paper_terrain",
-    "paper_terrain_surface",
-    "paper_terrain_points",
-    "rrt",
-    "aco",
-    "bezier",
-    "polyline_optimise",
-    "apf_field",
-    "fusion_run",
-    "validate_fusion_config",
     "segment_clearances",
+    "squared_distance_to_obstacles",
+    "turning_angle",
+    "validate_fusion_config",
 ]
 
-_ArrayLike = Any
+_ArrayLike: TypeAlias = Any
 
 @final
 class OccupancyGrid:
@@ -46,7 +47,7 @@ class OccupancyGrid:
     def inflate(self, radius: float) -> OccupancyGrid: ...
 
 # (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
-_RawResult = tuple[str, npt.NDArray[np.int64], float, int, int, float, float, float, bool, int]
+_RawResult: TypeAlias = tuple[str, npt.NDArray[np.int64], float, int, int, float, float, float, bool, int]
 
 # weight, w_max, w_min: None means 1.0, 2.0, 1.0.
 

@@ -32,7 +32,7 @@ def _load_grid(path: str):
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from .planning import astar
+    from .search import astar
 
     grid = _load_grid(args.map)
     result = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting)

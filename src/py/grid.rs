@@ -9,6 +9,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::sync::Arc;
 
+/// A 2D or 3D occupancy grid, indexed [x, y] / [x, y, z], nonzero = blocked, taken once from an
+/// array (bool/uint8 in one pass, other dtypes converted). Planners accept it
+/// wherever they accept an array, and repeated queries on it reuse the search memory kept with
+/// it. `shape`, `ndim`, `blocked_count`, `to_numpy()` and `inflate(radius)` (obstacles grown by `radius` cells,
+/// exact Euclidean distance transform) answer questions about it.
 #[pyclass(name = "OccupancyGrid", module = "uavplan", frozen)]
 pub struct PyOccupancyGrid {
     pub grid: Arc<OccupancyGrid>,

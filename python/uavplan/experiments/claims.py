@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Optional, Union
 
-__all__ = ["Claim", "Verdict", "VERDICTS", "claims_markdown", "decide", "load_claims", "verdict"]
+__all__ = ["VERDICTS", "Claim", "Verdict", "claims_markdown", "decide", "load_claims", "verdict"]
 
 Verdict = Literal["holds", "holds partly", "does not hold"]
 VERDICTS: tuple[Verdict, ...] = ("holds", "holds partly", "does not hold")

@@ -8,7 +8,6 @@ with the paper's MATLAB times. :func:`reproduce` backs ``uavplan reproduce``.
 from __future__ import annotations
 
 import dataclasses
-import math
 import numbers
 from collections.abc import Sequence
 from concurrent.futures import Executor
@@ -28,7 +27,17 @@ from ..methods.improved_astar_2d import (
     traditional_2d,
 )
 from .claims import Claim, decide
-from .table import Cell, MeanStd, Output, Report, Settings, Size, Table, percent, run_all
+from .table import (
+    Cell,
+    MeanStd,
+    Output,
+    Report,
+    Settings,
+    Size,
+    Table,
+    percent,
+    run_all,
+)
 
 __all__ = [
     "ABLATION_STEPS",

@@ -26,7 +26,13 @@ from typing import Optional
 import numpy as np
 
 from ..maps.blocks import PAPER_KINDS, PAPER_SIZES, paper_2d
-from ..methods.fusion import FusionConfig, FusionResult, random_scenarios, run_fusion, run_fusion_many
+from ..methods.fusion import (
+    FusionConfig,
+    FusionResult,
+    random_scenarios,
+    run_fusion,
+    run_fusion_many,
+)
 from ..methods.improved_astar_2d import MethodResult, improved_2d
 from .claims import Claim, decide
 from .table import Output, Report, Settings, Size, Table, percent, run_all

@@ -29,7 +29,16 @@ import numpy as np
 from .. import _core
 from ..maps.movingai import load_movingai, load_movingai_scenarios, movingai_dir
 from ..maps.terrain import MAPS, PAPER_SIZE, paper_3d, paper_3d_queries
-from ..methods.terrain_3d import DEFAULT_BETA, MissionResult, Plan3D, aco, astar_adaptive, mission_3d, plan_3d, rrt
+from ..methods.terrain_3d import (
+    DEFAULT_BETA,
+    MissionResult,
+    Plan3D,
+    aco,
+    astar_adaptive,
+    mission_3d,
+    plan_3d,
+    rrt,
+)
 from ..result import PlanResult
 from ..search import astar, astar_many
 from .claims import Claim, decide
@@ -329,8 +338,17 @@ def _claims(single: Runs, mission: Runs) -> tuple[Table, tuple[Claim, ...]]:
     rows = []
     decided = []
 
-    def add(key: str, claim: str, paper_value: str, ours: str, outcomes: Mapping[str, bool], figures: Mapping[str, Any], headline: bool) -> None:
-        c = decide(f"m3.{key}", "claims3d", claim, paper_value, outcomes, figures=figures, headline=headline)
+    def add(
+        key: str,
+        claim: str,
+        paper_value: str,
+        ours: str,
+        outcomes: Mapping[str, bool],
+        figures: Mapping[str, Any],
+        headline: bool,
+        reaches: bool = True,
+    ) -> None:
+        c = decide(f"m3.{key}", "claims3d", claim, paper_value, outcomes, figures=figures, headline=headline, reaches_paper=reaches)
         decided.append(c)
         rows.append((claim, paper_value, ours, c.verdict))
 
@@ -367,8 +385,9 @@ def _claims(single: Runs, mission: Runs) -> tuple[Table, tuple[Claim, ...]]:
             {f"map {k}": c > 0 for k, c in cut.items()},
             {f"map {k} cut %": c for k, c in cut.items()},
             headline=False,
+            reaches=min(cut.values()) >= low,
         )
-    for base, quoted in (("aco", "about 28%"), ("rrt", "26%-54%")):
+    for base, quoted, low in (("aco", "about 28%", 28.0), ("rrt", "26%-54%", 26.0)):
         gain = {
             k: 100
             * (_mean(mission, k, "astar", "search_return_rate") - _mean(mission, k, base, "search_return_rate"))
@@ -383,14 +402,16 @@ def _claims(single: Runs, mission: Runs) -> tuple[Table, tuple[Claim, ...]]:
             {f"map {k}": g > 0 for k, g in gain.items()},
             {f"map {k} gain %": g for k, g in gain.items()},
             headline=False,
+            reaches=min(gain.values()) >= low,
         )
     table = Table(
         title="Method 3: the paper's claims on Tables 8-11, checked on our maps",
         columns=("Claim", "Paper", "Ours (A* vs baseline, means)", "Verdict on our maps"),
         rows=tuple(rows),
         notes=(
-            "The verdict asks only the direction of the comparison on each map (the size of the effect is in the 'Ours' column): "
-            "holds on every map, holds partly on some, does not hold on none.",
+            "The verdict asks the direction of the comparison on each map (the size of the effect is in the 'Ours' column): "
+            "holds on every map, holds partly on some, does not hold on none; where the paper quotes a size, 'holds' also "
+            "needs our smallest effect to reach the paper's lower figure.",
             "Lengths are those of the final, pruned and smoothed paths; rates as defined under Table 9.",
         ),
     )

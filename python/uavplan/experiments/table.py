@@ -309,7 +309,7 @@ class Progress:
     def __enter__(self) -> Progress:
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def _line(self, text: str) -> None:
@@ -330,8 +330,8 @@ def run_all(
     """``function(*task)`` for every task, in task order, on ``settings.executor`` (or a local
     process pool with one worker per core), with progress. ``function`` and the tasks must
     pickle: they may run in other processes or on other machines."""
-    from concurrent.futures import ProcessPoolExecutor, as_completed
     import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
 
     executor = settings.executor
     own = executor is None

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 
-
 __all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir"]
 
 # Terrain characters of the .map format; '@', 'O' (out of bounds), 'T' (trees) and 'W' (water,

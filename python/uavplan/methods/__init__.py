@@ -9,7 +9,13 @@
   :func:`mission_3d` with adaptive-weight A*, RRT or ACO and piecewise Bezier smoothing.
 """
 from . import fusion, improved_astar_2d, terrain_3d
-from .fusion import FusionConfig, FusionResult, MovingObstacle, run_fusion, run_fusion_many
+from .fusion import (
+    FusionConfig,
+    FusionResult,
+    MovingObstacle,
+    run_fusion,
+    run_fusion_many,
+)
 from .improved_astar_2d import (
     PAPER_DIRECTIONS,
     Improvements,
@@ -20,7 +26,16 @@ from .improved_astar_2d import (
     kept_directions,
     traditional_2d,
 )
-from .terrain_3d import MissionResult, Plan3D, aco, astar_adaptive, bezier, mission_3d, plan_3d, rrt
+from .terrain_3d import (
+    MissionResult,
+    Plan3D,
+    aco,
+    astar_adaptive,
+    bezier,
+    mission_3d,
+    plan_3d,
+    rrt,
+)
 
 __all__ = [
     "PAPER_DIRECTIONS",

@@ -22,10 +22,9 @@ from .. import _core
 from .._args import occupancy
 from .._core import OccupancyGrid
 from ..metrics import path_length, turning_angle
-
-from ..search import astar
 from ..postprocess import SmoothResult, bspline, prune_floyd
 from ..result import PlanResult, Result
+from ..search import astar
 
 __all__ = [
     "PAPER_DIRECTIONS",

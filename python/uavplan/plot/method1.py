@@ -12,7 +12,12 @@ from typing import Any, Optional
 
 import numpy as np
 
-from ..methods.improved_astar_2d import PAPER_DIRECTIONS, MethodResult, goal_angle, kept_directions
+from ..methods.improved_astar_2d import (
+    PAPER_DIRECTIONS,
+    MethodResult,
+    goal_angle,
+    kept_directions,
+)
 
 __all__ = ["five_directions_figure", "maps_figure", "plot_five_directions", "plot_map"]
 

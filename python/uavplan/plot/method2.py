@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Sequence
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
@@ -18,7 +18,7 @@ _OBSTACLE_COLOURS = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:oliv
 _NEAR_SHARE = 0.75
 
 
-def _draw_grid(ax: Any, grid: Any, *, fontsize: Optional[float] = None) -> None:
+def _draw_grid(ax: Any, grid: Any, *, fontsize: float | None = None) -> None:
     array = np.asarray(grid.to_numpy() if hasattr(grid, "to_numpy") else grid) != 0
     ax.imshow(array.T, origin="lower", cmap="Greys", vmin=0, vmax=1.6, extent=(-0.5, array.shape[0] - 0.5, -0.5, array.shape[1] - 0.5))
     ax.set_xlim(-0.5, array.shape[0] - 0.5)
@@ -59,7 +59,7 @@ def _surface_distances(result: FusionResult) -> np.ndarray:
     return np.linalg.norm(centres - _uav_at_iterations(result)[:, None, :], axis=2) - radii
 
 
-def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, title: Optional[str] = None, columns: int = 4) -> Any:
+def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, title: str | None = None, columns: int = 4) -> Any:
     """One panel per ``(label, grid, improved_path, fusion_result)``: the grid, the improved A*
     (method 1) path, the fusion's A* grid path, its optimised polyline, the flown path, start
     and goal."""
@@ -67,7 +67,8 @@ def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, ti
 
     rows = max(1, -(-len(runs) // columns))
     width = min(columns, max(1, len(runs)))
-    fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, 3.6 * rows), squeeze=False, layout="constrained")
+    height = 3.6 * rows + (0.4 if title else 0.0)  # room for the suptitle
+    fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, height), squeeze=False, layout="constrained")
     for ax in axes.flat[len(runs):]:
         ax.axis("off")
     for ax, (label, grid, improved, fusion) in zip(axes.flat, runs):
@@ -134,18 +135,16 @@ def animation_frames(result: FusionResult, frames: int = 60) -> np.ndarray:
     rest = np.setdiff1d(np.arange(last + 1), sorted(required))
     close, far = rest[near[rest]], rest[~near[rest]]
     spare = max(0, frames - len(required))
-    share = spare if len(far) == 0 else int(np.ceil(_NEAR_SHARE * spare))
-    far_count = min(len(far), spare - min(len(close), share))
+    far_count = min(len(far), spare - min(len(close), int(np.ceil(_NEAR_SHARE * spare))))
     close_count = min(len(close), spare - far_count)
     chosen = [*required, *_spread(close, close_count), *_spread(far, far_count)]
     return np.unique(np.asarray(chosen, dtype=int))
 
 
 def _spread(candidates: np.ndarray, count: int) -> np.ndarray:
-    """``count`` of the sorted ``candidates``, evenly spaced along them."""
-    if count <= 0:
-        return candidates[:0]
-    return candidates[np.linspace(0, len(candidates) - 1, num=count).round().astype(int)]
+    """``count`` (at most all) of the sorted ``candidates``, evenly spaced along them and as far
+    from the ones just outside both ends (so that frames already chosen there are not doubled)."""
+    return candidates[np.linspace(-1, len(candidates), num=count + 2)[1:-1].round().astype(int)]
 
 
 def animation(
@@ -153,7 +152,7 @@ def animation(
 ) -> Any:
     """A ``matplotlib.animation.FuncAnimation`` of the flight: the UAV, its path so far and the
     moving discs at the iterations of :func:`animation_frames` (``frames`` in all, dense around
-    the encounters), ``interval`` ms apart, on a ``size`` inch square figure at ``dpi``. The
+    the encounters), ``interval`` ms apart, on a figure ``size`` inches tall (wider, for the legend) at ``dpi``. The
     title gives the time, the iteration and the distance to the nearest obstacle's surface."""
     if not len(result.path):
         raise ValueError(f"result: nothing to animate, the flight has no path (status {result.status!r})")
@@ -179,7 +178,6 @@ def animation(
         discs.append(ax.add_patch(Circle((0.0, 0.0), o.radius, color=colour, alpha=0.6, label=_obstacle_label(k, result))))
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=6, framealpha=0.8)
     label = ax.set_title("", fontsize=8)
-    fig.tight_layout()
 
     def draw(tick: int) -> list:
         shown = result.times <= tick * dt + 1e-9
@@ -191,6 +189,8 @@ def animation(
         label.set_text(f"t = {tick * dt:.1f} s, iteration {tick}{nearest}")
         return [trail, uav, label, *discs]
 
+    draw(ticks[-1])  # lays the figure out with a title in place
+    fig.tight_layout()
     anim = FuncAnimation(fig, draw, frames=ticks, interval=interval, blit=False)
     plt.close(fig)
     return anim

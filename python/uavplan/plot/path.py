@@ -1,16 +1,16 @@
 """A path on its grid, for any planner's result."""
 from __future__ import annotations
 
-from typing import Any, Optional
+from typing import Any
 
 import numpy as np
 
 __all__ = ["plot_path"]
 
 
-def plot_path(grid: Any, result_or_path: Any, *, ax: Any = None, title: Optional[str] = None, label: Optional[str] = None) -> Any:
-    """Draws a 2D ``grid`` (blocked cells dark, x right, y up) and a path on it: a
-    :class:`uavplan.PlanResult` or any result with a ``path`` or ``trajectory``, or an (N, 2)
+def plot_path(grid: Any, result_or_path: Any, *, ax: Any = None, title: str | None = None, label: str | None = None) -> Any:
+    """Draws a 2D ``grid`` (blocked cells dark, x right, y up) and a path on it with its start
+    and goal: any planner's result (its ``path``; nothing drawn when it is empty) or an (N, 2)
     array. Returns the axes."""
     import matplotlib.pyplot as plt
 
@@ -34,11 +34,7 @@ def plot_path(grid: Any, result_or_path: Any, *, ax: Any = None, title: Optional
 
 
 def _points(value: Any) -> np.ndarray:
-    for attribute in ("trajectory", "path"):
-        if hasattr(value, attribute):
-            value = getattr(value, attribute)
-            break
-    points = np.asarray(value, dtype=float)
+    points = np.asarray(getattr(value, "path", value), dtype=float)
     if points.ndim != 2 or points.shape[1] != 2:
         raise ValueError(
             f"result_or_path: expected a result with a 2D path or an (N, 2) array, got an array of shape {points.shape}"
