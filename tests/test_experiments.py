@@ -298,6 +298,18 @@ def test_seed_changes_the_seeded_sweeps_and_only_them():
     assert method1.table1() == method1.table1()
 
 
+def test_seed_draws_other_maps_and_zero_the_published_ones():
+    from uavplan.maps import paper_2d, paper_3d
+
+    published, again, other = paper_2d(30, "complex"), paper_2d(30, "complex", seed=0), paper_2d(30, "complex", seed=1)
+    assert (published[0] == again[0]).all() and not (published[0] == other[0]).all()
+    assert other[1:] == published[1:]  # same start and goal
+    zero, one = paper_3d(2, size=48).to_numpy(), paper_3d(2, size=48, seed=1).to_numpy()
+    assert (zero == paper_3d(2, size=48, seed=0).to_numpy()).all() and not (zero == one).all()
+    with pytest.raises(ValueError, match="seed"):
+        paper_2d(20, "simple", seed=-1)
+
+
 _DETERMINISTIC = ("Map size", "Density", "Algorithm", "Maps", "Length", "Turning / deg", "Expanded", "Fallback share", "Share shorter")
 
 

@@ -392,7 +392,8 @@ def test_map_errors_name_the_argument(call, message):
 def test_tables_2_and_3_beside_the_papers(number):
     paper = experiments.PAPER_TABLE2 if number == 2 else experiments.PAPER_TABLE3
     kind = "simple" if number == 2 else "complex"
-    output = experiments._comparison(number, kind, paper, 1)
+    output, runs = experiments._comparison(number, kind, paper, 1)
+    assert [label for label, *_ in runs] == [f"{size}×{size} {kind}" for size, _, _ in paper]
     (stem, table), (change_stem, change) = output.tables
     assert (stem, change_stem) == (f"table{number}", f"table{number}_change")
     assert len(table.rows) == 8 and len(change.rows) == 4

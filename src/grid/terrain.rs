@@ -125,14 +125,15 @@ pub struct Terrain {
 }
 
 impl Terrain {
-    /// The paper's map `k` (1, 2 or 3), drawn deterministically.
-    pub fn paper(k: u32) -> Result<Terrain> {
+    /// The paper's map `k` (1, 2 or 3), drawn deterministically from its fixed seed mixed with
+    /// `seed` (0 gives the published maps; any other value another draw of the same kind).
+    pub fn paper(k: u32, seed: u64) -> Result<Terrain> {
         let spec = usize::try_from(k)
             .ok()
             .and_then(|k| k.checked_sub(1))
             .and_then(|i| SPECS.get(i))
             .ok_or_else(|| invalid!("k: the paper has maps 1, 2 and 3, got {k}"))?;
-        let mut rng = Rng::new(spec.seed);
+        let mut rng = Rng::new(spec.seed ^ seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         let side = PAPER_SIZE as f64;
         let mut terrain = Terrain {
             peaks: Vec::with_capacity(spec.peaks),
@@ -326,17 +327,19 @@ mod tests {
 
     #[test]
     fn maps_are_deterministic_and_distinct() {
-        let a = Terrain::paper(1).unwrap();
-        assert_eq!(a, Terrain::paper(1).unwrap());
-        assert_ne!(a, Terrain::paper(2).unwrap());
-        assert!(Terrain::paper(3).unwrap().no_fly.len() == 5);
-        assert!(Terrain::paper(0).is_err() && Terrain::paper(4).is_err());
+        let a = Terrain::paper(1, 0).unwrap();
+        assert_eq!(a, Terrain::paper(1, 0).unwrap());
+        assert_ne!(a, Terrain::paper(2, 0).unwrap());
+        assert!(Terrain::paper(3, 0).unwrap().no_fly.len() == 5);
+        assert!(Terrain::paper(0, 0).is_err() && Terrain::paper(4, 0).is_err());
+        assert_ne!(a, Terrain::paper(1, 1).unwrap());
+        assert_eq!(Terrain::paper(1, 7).unwrap(), Terrain::paper(1, 7).unwrap());
     }
 
     #[test]
     fn query_points_are_free_on_reduced_grids() {
         for k in 1..=3 {
-            let t = Terrain::paper(k).unwrap();
+            let t = Terrain::paper(k, 0).unwrap();
             for size in [40, 100] {
                 let g = t.build(size, true).unwrap();
                 assert_eq!(g.shape(), &[size, size, size]);
@@ -354,7 +357,7 @@ mod tests {
 
     #[test]
     fn no_fly_zones_block_columns() {
-        let t = Terrain::paper(3).unwrap();
+        let t = Terrain::paper(3, 0).unwrap();
         let (with, without) = (t.build(50, true).unwrap(), t.build(50, false).unwrap());
         assert!(with.blocked_count() > without.blocked_count());
         let z = t.no_fly[0];

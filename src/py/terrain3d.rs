@@ -14,16 +14,18 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::sync::Arc;
 
-/// The paper's map `k` as a `size`³ OccupancyGrid, built in Rust.
+/// The paper's map `k` (drawn with `seed`; 0: the published maps) as a `size`³ OccupancyGrid,
+/// built in Rust.
 #[pyfunction]
-#[pyo3(signature = (k, size=500, no_fly=true))]
+#[pyo3(signature = (k, size=500, no_fly=true, seed=0))]
 pub fn paper_terrain(
     py: Python<'_>,
     k: u32,
     size: usize,
     no_fly: bool,
+    seed: u64,
 ) -> PyResult<PyOccupancyGrid> {
-    let grid = py.detach(|| Terrain::paper(k).and_then(|t| t.build(size, no_fly)))?;
+    let grid = py.detach(|| Terrain::paper(k, seed).and_then(|t| t.build(size, no_fly)))?;
     Ok(PyOccupancyGrid {
         grid: Arc::new(grid),
         pool: Arc::new(WorkspacePool::default()),
@@ -32,13 +34,14 @@ pub fn paper_terrain(
 
 /// (surface heights (size, size) float64 in cells, no-fly zones [(cx, cy, radius, top)] in cells).
 #[pyfunction]
-#[pyo3(signature = (k, size=500))]
+#[pyo3(signature = (k, size=500, seed=0))]
 pub fn paper_terrain_surface<'py>(
     py: Python<'py>,
     k: u32,
     size: usize,
+    seed: u64,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let t = Terrain::paper(k)?;
+    let t = Terrain::paper(k, seed)?;
     let heights = py.detach(|| t.surface_grid(size))?;
     let s = size as f64 / terrain::PAPER_SIZE as f64;
     let zones: Vec<(f64, f64, f64, f64)> = t

@@ -47,6 +47,7 @@ __all__ = [
     "REPORTS",
     "ablation",
     "best_of",
+    "comparison",
     "statistics",
     "table1",
     "table2",
@@ -149,12 +150,25 @@ def table1() -> Table:
 
 def table2(*, repeats: int = 5) -> Table:
     """Table 2: traditional against improved A* on the four simple maps."""
-    return _comparison(2, "simple", PAPER_TABLE2, repeats).tables[0][1]
+    return comparison("simple", repeats=repeats)[0]
 
 
 def table3(*, repeats: int = 5) -> Table:
     """Table 3: traditional against improved A* on the four complex maps."""
-    return _comparison(3, "complex", PAPER_TABLE3, repeats).tables[0][1]
+    return comparison("complex", repeats=repeats)[0]
+
+
+def comparison(
+    kind: str, *, repeats: int = 5, seed: int = 0
+) -> tuple[Table, list[tuple[str, np.ndarray, MethodResult, MethodResult]]]:
+    """Table 2 (``kind="simple"``) or 3 (``"complex"``) on the maps drawn with ``seed`` (0: the
+    published ones), and the runs behind it, one ``(label, grid, improved, traditional)`` per
+    map, for :func:`uavplan.plot.method1.maps_figure`."""
+    if kind not in ("simple", "complex"):
+        raise ValueError(f"kind: expected 'simple' or 'complex', got {kind!r}")
+    number, paper = (2, PAPER_TABLE2) if kind == "simple" else (3, PAPER_TABLE3)
+    output, runs = _comparison(number, kind, paper, repeats, seed)
+    return output.tables[0][1], runs
 
 
 def statistics(
@@ -277,9 +291,11 @@ _STATS_CLAIMS = (
 # --- Tables 2 and 3 -------------------------------------------------------------------------
 
 
-def _comparison(number: int, kind: str, paper: tuple, repeats: int) -> Output:
+def _comparison(
+    number: int, kind: str, paper: tuple, repeats: int, seed: int = 0
+) -> tuple[Output, list[tuple[str, np.ndarray, MethodResult, MethodResult]]]:
     """Table ``number`` on the ``kind`` maps, its improved-vs-traditional changes, the claims it
-    decides and its figure."""
+    decides and its figure; and the runs behind them."""
     rows: list[tuple[Cell, ...]] = []
     changes: list[tuple[Cell, ...]] = []
     runs = []
@@ -287,7 +303,7 @@ def _comparison(number: int, kind: str, paper: tuple, repeats: int) -> Output:
     ours_better: dict[str, dict[str, bool]] = {key: {} for key, _, _ in _TABLE_CLAIMS}
     paper_better: dict[str, int] = {key: 0 for key, _, _ in _TABLE_CLAIMS}
     for size, paper_traditional, paper_improved in paper:
-        grid, start, goal = paper_2d(size, kind)
+        grid, start, goal = paper_2d(size, kind, seed=seed)
         traditional = best_of(traditional_2d, grid, start, goal, repeats=repeats)
         improved = best_of(improved_2d, grid, start, goal, repeats=repeats)
         label = f"{size}×{size}"
@@ -313,7 +329,7 @@ def _comparison(number: int, kind: str, paper: tuple, repeats: int) -> Output:
     for metric in _METRICS[1:]:
         columns += [f"{metric} (ours)", f"{metric} (paper)", f"{metric} Δ vs paper %"]
     notes = (
-        f"Maps: uavplan.maps.paper_2d(size, {kind!r}), start (0, 0), goal (size-1, size-1); our own maps "
+        f"Maps: uavplan.maps.paper_2d(size, {kind!r}, seed={seed}), start (0, 0), goal (size-1, size-1); our own maps "
         "(the paper's are not published), so the columns compare different maps.",
         "Traditional: A* with f = g + h (Euclidean h), 8 neighbours, no corner cutting; its metrics are those of the raw grid path. "
         "Improved: f = g + w(n)(1 - ln P) h with the five-direction rule (full-neighbourhood fallback), then improved Floyd "
@@ -354,7 +370,7 @@ def _comparison(number: int, kind: str, paper: tuple, repeats: int) -> Output:
         plot.maps_figure(runs, title=f"Table {number}: the {kind} maps").savefig(path, dpi=120)
         return [path]
 
-    return Output(((f"table{number}", table), (f"table{number}_change", change_table)), claims, figures)
+    return Output(((f"table{number}", table), (f"table{number}_change", change_table)), claims, figures), runs
 
 
 # The paper's claims on Tables 2 and 3: (key, statement, index in _values).
@@ -537,8 +553,8 @@ def _report_ablation(settings: Settings, cache: dict) -> Output:
 
 REPORTS = (
     Report("1", "Table 1: the five-direction rule", 1, _report_table1),
-    Report("2", "Table 2: simple maps", 1, lambda s, c: _comparison(2, "simple", PAPER_TABLE2, _repeats(s))),
-    Report("3", "Table 3: complex maps", 1, lambda s, c: _comparison(3, "complex", PAPER_TABLE3, _repeats(s))),
+    Report("2", "Table 2: simple maps", 1, lambda s, c: _comparison(2, "simple", PAPER_TABLE2, _repeats(s), s.seed)[0]),
+    Report("3", "Table 3: complex maps", 1, lambda s, c: _comparison(3, "complex", PAPER_TABLE3, _repeats(s), s.seed)[0]),
     Report("stats", "Method 1 over seeded random maps", 1, _report_statistics),
     Report("ablation", "Method 1's improvements one at a time", 1, _report_ablation),
 )

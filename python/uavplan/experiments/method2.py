@@ -198,11 +198,11 @@ def claims(*, config: FusionConfig = FusionConfig()) -> Table:
     return _claims(config)[0]
 
 
-def _claims(config: FusionConfig) -> tuple[Table, tuple[Claim, ...]]:
+def _claims(config: FusionConfig, seed: int = 0) -> tuple[Table, tuple[Claim, ...]]:
     pairs = {}
     for kind in PAPER_KINDS:
         for size in PAPER_SIZES:
-            grid, start, goal = paper_2d(size, kind)
+            grid, start, goal = paper_2d(size, kind, seed=seed)
             pairs[f"{size}x{size} {kind}"] = (improved_2d(grid, start, goal), run_fusion(grid, start, goal, config=config))
     changes = {
         "length": {m: percent(f.length, i.final.length) for m, (i, f) in pairs.items()},
@@ -242,7 +242,8 @@ def _claims(config: FusionConfig) -> tuple[Table, tuple[Claim, ...]]:
             "Change: (fusion - improved A*) / improved A*, negative = a reduction; best = the most negative over the eight maps "
             "(the paper: 'up to 8.67 % shorter', 'up to 60.49 % fewer iterations').",
             "Holds: the fusion is better on all eight maps and (where the paper gives a figure) its best change reaches the paper's.",
-            "Maps: uavplan.maps.paper_2d for sizes 20-50, simple and complex; no moving obstacle (as in the paper's tables).",
+            f"Maps: uavplan.maps.paper_2d(size, kind, seed={seed}) for sizes 20-50, simple and complex; no moving obstacle "
+            "(as in the paper's tables).",
         ),
     )
     return table, tuple(decided)
@@ -389,7 +390,7 @@ def _comparison(
     runs = []
     remarks = []
     for size, paper_improved, paper_fusion in paper:
-        grid, start, goal = paper_2d(size, kind)
+        grid, start, goal = paper_2d(size, kind, seed=seed)
         improved: MethodResult = improved_2d(grid, start, goal)
         fusion = run_fusion(grid, start, goal, config=config)
         label = f"{size}×{size}"
@@ -445,7 +446,7 @@ def _comparison(
         "A* expansions (ours)",
     )
     notes = (
-        f"Maps: uavplan.maps.paper_2d(size, {kind!r}), start (0, 0), goal (size-1, size-1); our own maps (the paper's are "
+        f"Maps: uavplan.maps.paper_2d(size, {kind!r}, seed={seed}), start (0, 0), goal (size-1, size-1); our own maps (the paper's are "
         "not published), so ours and the paper's columns compare different maps.",
         "Improved A*: method 1 (uavplan.methods.improved_2d): length of its B-spline trajectory; iterations = its A* expansions.",
         "Fusion: this method on the same static map (no moving obstacle): length of the flown trajectory; iterations = simulation "
@@ -529,8 +530,9 @@ def _scenario_runs(
 def _map_flights(
     size: int, kind: str, scenarios: int, seed: int, variants: Mapping[str, FusionConfig]
 ) -> dict[str, list[tuple[FusionResult, float]]]:
-    """One map's scenarios flown with every config (run in a worker; plain arguments)."""
-    grid, start, goal = paper_2d(size, kind)
+    """One map's scenarios flown with every config (run in a worker; plain arguments); ``seed``
+    draws the map and its scenarios."""
+    grid, start, goal = paper_2d(size, kind, seed=seed)
     base = next(iter(variants.values()))
     scen, seeds = random_scenarios(grid, start, goal, scenarios, max(2, size // 10), seed, config=base)
     per = {}
@@ -574,7 +576,7 @@ def _summary(runs: Sequence[tuple[FusionResult, float]]) -> tuple:
 
 def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[str, ...]:
     return (
-        f"Maps: the eight paper maps (uavplan.maps.paper_2d); {scenarios} scenarios per map of max(2, size // 10) moving "
+        f"Maps: the eight paper maps (uavplan.maps.paper_2d, seed {seed}); {scenarios} scenarios per map of max(2, size // 10) moving "
         f"obstacles from uavplan.methods.fusion.random_scenarios (seed {seed}): discs of radius 0.4-0.8 at 0.2-0.6 cells/s crossing the "
         "optimised path, alternately bouncing (constant velocity, reflected at the map border, flying over blocks) and looping "
         "(3-4 waypoints around a path point, in free space).",
@@ -599,7 +601,7 @@ def _report_comparison(number: int, settings: Settings) -> Output:
 
 
 def _report_claims(settings: Settings, cache: dict) -> Output:
-    table, decided = _claims(FusionConfig())
+    table, decided = _claims(FusionConfig(), settings.seed)
     return Output((("fusion_claims", table),), decided)
 
 

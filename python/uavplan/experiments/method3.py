@@ -95,7 +95,7 @@ class Runs:
     ``results[(k, planner)]`` holds one result per seed (one for A*). ``optimum[k]`` is the
     grid-optimal cost of the query on map k (A* with w = 1, summed over a mission's legs) and
     ``optimum_expanded[k]`` that search's expansions; ``build_s[k]`` the map's build time;
-    ``wall_s`` the wall time of everything."""
+    ``wall_s`` the wall time of everything; ``map_seed`` the seed the maps were drawn with."""
 
     kind: str
     size: int
@@ -105,6 +105,7 @@ class Runs:
     optimum_expanded: Mapping[int, int]
     build_s: Mapping[int, float]
     wall_s: float
+    map_seed: int = 0
 
 
 def _run_one(grid, queries, kind: str, planner: str, seed: int) -> Result3D:
@@ -122,10 +123,12 @@ def run_queries(
     planners: Sequence[str] = tuple(PLANNERS),
     workers: int | None = None,
     progress: bool = False,
+    map_seed: int = 0,
 ) -> Runs:
-    """Runs every planner on every map for the single-target query (``kind="single"``) or the
-    mission (``"mission"``). Stochastic planners run once per seed, on ``workers`` threads
-    (default: the CPU count; results do not depend on it, run times do a little)."""
+    """Runs every planner on every map (drawn with ``map_seed``; 0: the published maps) for the
+    single-target query (``kind="single"``) or the mission (``"mission"``). Stochastic planners
+    run once per seed, on ``workers`` threads (default: the CPU count; results do not depend on
+    it, run times do a little)."""
     if kind not in ("single", "mission"):
         raise ValueError(f"kind: expected 'single' or 'mission', got {kind!r}")
     unknown = [p for p in planners if p not in PLANNERS]
@@ -142,7 +145,7 @@ def run_queries(
     with bar, ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
         for k in MAPS:
             t = time.perf_counter()
-            grid = paper_3d(k, size=size)
+            grid = paper_3d(k, size=size, seed=map_seed)
             build_s[k] = time.perf_counter() - t
             for planner in planners:
                 runs = (seeds[0],) if planner == "astar" else seeds
@@ -152,7 +155,7 @@ def run_queries(
             best = [astar(grid, a, b, heuristic="octile") for a, b in legs]
             optimum[k] = float(sum(r.cost for r in best))
             optimum_expanded[k] = int(sum(r.expanded for r in best))
-    return Runs(kind, size, seeds, results, optimum, optimum_expanded, build_s, time.perf_counter() - clock)
+    return Runs(kind, size, seeds, results, optimum, optimum_expanded, build_s, time.perf_counter() - clock, map_seed)
 
 
 def _stats(values: Sequence[float]) -> tuple[float, float]:
@@ -182,7 +185,7 @@ def _setup_note(runs: Runs) -> str:
     q = paper_3d_queries(runs.size)
     what = f"start {q.start} -> goal {q.goal}" if runs.kind == "single" else " -> ".join(map(str, q.mission))
     return (
-        f"Maps: uavplan.maps.paper_3d(k, size={runs.size}), our own terrain ({runs.size}^3 voxels; the paper's maps are "
+        f"Maps: uavplan.maps.paper_3d(k, size={runs.size}, seed={runs.map_seed}), our own terrain ({runs.size}^3 voxels; the paper's maps are "
         f"not published, so the columns compare different maps). Query: {what}."
     )
 
@@ -423,7 +426,11 @@ def _adaptive_with_beta(grid: Any, start: Any, goal: Any, *, beta: int) -> PlanR
 
 
 def beta_study(
-    *, size: int = PAPER_SIZE, betas: Sequence[int] = (1_000, 10_000, 100_000, DEFAULT_BETA), kind: str = "single"
+    *,
+    size: int = PAPER_SIZE,
+    betas: Sequence[int] = (1_000, 10_000, 100_000, DEFAULT_BETA),
+    kind: str = "single",
+    map_seed: int = 0,
 ) -> Table:
     """The adaptive weight against constant weights: cost, expansions and status of the A*
     search alone (no post-processing) for several beta, w = 2 and w = 1, on every map."""
@@ -438,7 +445,7 @@ def beta_study(
     ]
     rows = []
     for k in MAPS:
-        grid = paper_3d(k, size=size)
+        grid = paper_3d(k, size=size, seed=map_seed)
         for label, run in variants:
             results = [run(grid, a, z) for a, z in legs]
             statuses = sorted({r.status for r in results})
@@ -458,7 +465,7 @@ def beta_study(
         columns=("Map", "Weighting", "Status", "Grid cost", "Expanded", "Time / s", "Search memory / bytes"),
         rows=tuple(rows),
         notes=(
-            (f"Maps: paper_3d(k, size={size}); Euclidean h, 26 neighbours, no corner cutting. Adaptive: w = 2 - (2 - 1) alpha / beta; "
+            (f"Maps: paper_3d(k, size={size}, seed={map_seed}); Euclidean h, 26 neighbours, no corner cutting. Adaptive: w = 2 - (2 - 1) alpha / beta; "
             "beta is also the budget, so a too small beta ends the search with status budget_exhausted."),
             "Costs are of the raw grid paths (no pruning or smoothing), summed over the legs for a mission.",
         ),
@@ -537,10 +544,10 @@ def movingai_3d(
 
 # --- Performance ----------------------------------------------------------------------------
 
-_PROBE = "import json, uavplan.experiments.method3 as t; print(json.dumps(t._probe({kind!r}, {size})))"
+_PROBE = "import json, uavplan.experiments.method3 as t; print(json.dumps(t._probe({kind!r}, {size}, {seed})))"
 
 
-def _probe(kind: str, size: int) -> dict:
+def _probe(kind: str, size: int, seed: int = 0) -> dict:
     """Runs one map-1 query in this (fresh) process and reports times and peak RSS."""
     import resource
 
@@ -549,7 +556,7 @@ def _probe(kind: str, size: int) -> dict:
 
     before = rss_mb()
     clock = time.perf_counter()
-    grid = paper_3d(1, size=size)
+    grid = paper_3d(1, size=size, seed=seed)
     build = time.perf_counter() - clock
     after_build = rss_mb()
     q = paper_3d_queries(size)
@@ -581,13 +588,16 @@ def _probe(kind: str, size: int) -> dict:
     }
 
 
-def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "traditional", "rrt", "rrt_star", "aco")) -> Table:
-    """Map 1's single-target query, each planner in a fresh Python process: map build time,
-    planner time, work (expansions / samples / ant steps), search memory and peak RSS."""
+def performance(
+    *, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "traditional", "rrt", "rrt_star", "aco"), map_seed: int = 0
+) -> Table:
+    """Map 1's single-target query (map drawn with ``map_seed``), each planner in a fresh Python
+    process: map build time, planner time, work (expansions / samples / ant steps), search memory
+    and peak RSS."""
     rows = []
     for kind in kinds:
         out = subprocess.run(
-            [sys.executable, "-c", _PROBE.format(kind=kind, size=size)], capture_output=True, text=True, check=True
+            [sys.executable, "-c", _PROBE.format(kind=kind, size=size, seed=int(map_seed))], capture_output=True, text=True, check=True
         )
         p = json.loads(out.stdout.strip().splitlines()[-1])
         rows.append(
@@ -620,7 +630,7 @@ def performance(*, size: int = PAPER_SIZE, kinds: Sequence[str] = ("adaptive", "
         ),
         rows=tuple(rows),
         notes=(
-            "Each row is a fresh interpreter: python -c \"" + _PROBE.format(kind="<planner>", size=size) + "\"; "
+            "Each row is a fresh interpreter: python -c \"" + _PROBE.format(kind="<planner>", size=size, seed=int(map_seed)) + "\"; "
             "measured by: python -c \"from uavplan.experiments.method3 import performance; print(performance().to_markdown())\".",
             ("adaptive: the paper's improved A* (w = 2 - expansions / beta, beta = 1,000,000, Euclidean h); traditional: A* with "
             "w = 1 (Euclidean h). Work: expansions (A*), samples (RRT), ant steps (ACO). Planner memory: PlanResult.memory_bytes "
@@ -647,7 +657,9 @@ def _seeds(settings: Settings) -> tuple[int, ...]:
 def _runs(settings: Settings, cache: dict, kind: str) -> Runs:
     key = ("method 3", kind)
     if key not in cache:
-        cache[key] = run_queries(kind, size=_size(settings), seeds=_seeds(settings), progress=settings.progress)
+        cache[key] = run_queries(
+            kind, size=_size(settings), seeds=_seeds(settings), progress=settings.progress, map_seed=settings.seed
+        )
     return cache[key]
 
 
@@ -679,7 +691,7 @@ def _report_claims(settings: Settings, cache: dict) -> Output:
 
 
 def _report_beta(settings: Settings, cache: dict) -> Output:
-    return Output((("beta3d", beta_study(size=_size(settings))),))
+    return Output((("beta3d", beta_study(size=_size(settings), map_seed=settings.seed)),))
 
 
 def _movingai_root(settings: Settings) -> Optional[Path]:
@@ -699,7 +711,7 @@ def _missing_movingai(settings: Settings) -> Optional[str]:
 
 
 def _report_performance(settings: Settings, cache: dict) -> Output:
-    return Output((("perf3d", performance(size=_size(settings))),))
+    return Output((("perf3d", performance(size=_size(settings), map_seed=settings.seed)),))
 
 
 REPORTS = (

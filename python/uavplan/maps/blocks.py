@@ -27,27 +27,30 @@ _MAX_DENSITY = 0.5
 _MAX_DRAWS = 1000
 
 
-def paper_2d(size: int, kind: str) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+def paper_2d(size: int, kind: str, *, seed: int = 0) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
     """One of the eight fixed maps of Tables 2 and 3: ``size`` in {20, 30, 40, 50}, ``kind`` in
     {"simple", "complex"}. Returns ``(grid, start, goal)``.
 
     "simple": few large blocks (sides 2 to max(3, size // 5)) covering about 15 % of the cells;
     "complex": many small blocks (sides 1 to max(2, size // 10)) covering about 30 %. Each map is
-    the first one of the seed stream ``(2024, size, 0 | 1)`` on which the goal is reachable and
-    the straight start-goal segment is blocked (so that there is something to plan); the same
-    call always returns the same map.
+    the first one of the seed stream ``(2024 + seed, size, 0 | 1)`` on which the goal is
+    reachable and the straight start-goal segment is blocked (so that there is something to
+    plan); the same call always returns the same map. ``seed=0`` (the default) gives the maps of
+    the published results, any other seed another draw of the same kind.
     """
     if isinstance(size, bool) or not isinstance(size, numbers.Integral) or size not in PAPER_SIZES:
         raise ValueError(f"size: expected one of {', '.join(map(str, PAPER_SIZES))}, got {size!r}")
     if kind not in PAPER_KINDS:
         raise ValueError(f"kind: expected 'simple' or 'complex', got {kind!r}")
     size = int(size)
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
     if kind == "simple":
         density, sides = 0.15, (2, max(3, size // 5))
     else:
         density, sides = 0.30, (1, max(2, size // 10))
-    rng = np.random.default_rng([2024, size, PAPER_KINDS.index(kind)])
-    return _reachable_map(size, density, sides, rng, what=f"paper_2d({size}, {kind!r})", obstructed=True)
+    rng = np.random.default_rng([2024 + int(seed), size, PAPER_KINDS.index(kind)])
+    return _reachable_map(size, density, sides, rng, what=f"paper_2d({size}, {kind!r}, seed={seed})", obstructed=True)
 
 
 def random_2d(size: int, density: float, seed: int) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
+from .._args import integer
 from .._core import OccupancyGrid
 
 __all__ = [
@@ -99,22 +100,25 @@ def _size(size: Any) -> int:
     return size
 
 
-def paper_3d(k: int, *, size: int = PAPER_SIZE, no_fly: bool = True) -> OccupancyGrid:
+def paper_3d(k: int, *, size: int = PAPER_SIZE, no_fly: bool = True, seed: int = 0) -> OccupancyGrid:
     """Map ``k`` (1, 2 or 3) as a ``size``^3 :class:`OccupancyGrid` indexed ``[x, y, z]``.
 
-    Built in Rust at one byte per voxel (about 0.6 s and 126 MB for the paper's 500^3) and
-    returned without a NumPy copy; ``to_numpy()`` gives the bool array if needed. ``no_fly=False``
-    leaves out map 3's no-fly cylinders. Deterministic: equal arguments give equal grids.
+    Built in Rust at one byte per voxel (its build time and memory are in the ``perf3d``
+    report) and returned without a NumPy copy; ``to_numpy()`` gives the bool array if needed.
+    ``no_fly=False`` leaves out map 3's no-fly cylinders. ``seed`` is mixed into the map's
+    fixed seed: 0 (the default) gives the published maps, any other value another draw of the
+    same kind. Deterministic: equal arguments give equal grids.
     """
     if not isinstance(no_fly, (bool, np.bool_)):
         raise TypeError(f"no_fly: expected True or False, got {type(no_fly).__name__}")
-    return _core.paper_terrain(_map_number(k), _size(size), bool(no_fly))
+    return _core.paper_terrain(_map_number(k), _size(size), bool(no_fly), integer("seed", seed, 0, 2**64))
 
 
-def paper_3d_surface(k: int, *, size: int = PAPER_SIZE) -> TerrainSurface:
-    """The height field and no-fly zones of map ``k`` on a ``size``-sided grid."""
+def paper_3d_surface(k: int, *, size: int = PAPER_SIZE, seed: int = 0) -> TerrainSurface:
+    """The height field and no-fly zones of map ``k`` (drawn with ``seed``, as in
+    :func:`paper_3d`) on a ``size``-sided grid."""
     k, size = _map_number(k), _size(size)
-    heights, zones = _core.paper_terrain_surface(k, size)
+    heights, zones = _core.paper_terrain_surface(k, size, integer("seed", seed, 0, 2**64))
     heights.flags.writeable = False
     return TerrainSurface(k, size, heights, tuple(NoFlyZone(*z) for z in zones))
 

@@ -19,12 +19,13 @@ __all__ = ["plot_paths", "plot_plan_view", "plot_runs", "plot_terrain"]
 _COLOURS = {"astar": "tab:red", "aco": "tab:green", "rrt": "tab:blue", "rrt_star": "tab:purple"}
 
 
-def plot_terrain(k: int, *, size: int = 500, ax: Any = None, cells: int = 80, no_fly: bool = True) -> Any:
-    """Draws map ``k``'s surface on a 3D axes (made when ``ax`` is None), downsampled to about
-    ``cells`` x ``cells`` quads, with its no-fly cylinders as wireframes; returns the axes."""
+def plot_terrain(k: int, *, size: int = 500, ax: Any = None, cells: int = 80, no_fly: bool = True, seed: int = 0) -> Any:
+    """Draws map ``k``'s surface (drawn with ``seed``) on a 3D axes (made when ``ax`` is None),
+    downsampled to about ``cells`` x ``cells`` quads, with its no-fly cylinders as wireframes;
+    returns the axes."""
     import matplotlib.pyplot as plt
 
-    surface = paper_3d_surface(k, size=size)
+    surface = paper_3d_surface(k, size=size, seed=seed)
     if ax is None:
         ax = plt.figure(figsize=(7, 6)).add_subplot(projection="3d")
     # Draw in artist order (paths added later stay on top of the surface).
@@ -79,11 +80,12 @@ def plot_paths(ax: Any, paths: Mapping[str, np.ndarray], points: np.ndarray | No
     return ax
 
 
-def plot_plan_view(k: int, *, size: int = 500, ax: Any = None) -> Any:
-    """Map ``k`` seen from above: surface height as filled contours, no-fly zones as circles."""
+def plot_plan_view(k: int, *, size: int = 500, ax: Any = None, seed: int = 0) -> Any:
+    """Map ``k`` (drawn with ``seed``) seen from above: surface height as filled contours, no-fly
+    zones as circles."""
     import matplotlib.pyplot as plt
 
-    surface = paper_3d_surface(k, size=size)
+    surface = paper_3d_surface(k, size=size, seed=seed)
     if ax is None:
         ax = plt.figure(figsize=(6, 6)).add_subplot()
     stride = max(1, size // 200)
@@ -109,7 +111,7 @@ def plot_runs(runs: Runs, k: int, *, seed_index: int = 0) -> Any:
 
     fig = plt.figure(figsize=(14, 6.2))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    plot_terrain(k, size=runs.size, ax=ax)
+    plot_terrain(k, size=runs.size, ax=ax, seed=runs.map_seed)
     paths = {}
     for (map_k, planner), results in runs.results.items():
         if map_k == k and results:
@@ -122,7 +124,7 @@ def plot_runs(runs: Runs, k: int, *, seed_index: int = 0) -> Any:
     title = f"Map {k}: {'single target' if runs.kind == 'single' else 'mission'}"
     ax.set_title(title)
     top = fig.add_subplot(1, 2, 2)
-    plot_plan_view(k, size=runs.size, ax=top)
+    plot_plan_view(k, size=runs.size, ax=top, seed=runs.map_seed)
     plot_paths(top, paths, marks)
     top.set_title(f"{title}, seen from above")
     fig.tight_layout()
