@@ -321,6 +321,8 @@ def test_a_sweep_on_a_dask_cluster_equals_the_local_one():
         with distributed.Client(cluster) as client:
             remote = method1.statistics(executor=client.get_executor(), **options)
             flights = method2.statistics(scenarios=2, sizes=(20,), kinds=("simple",), executor=client.get_executor())
+        # The command line reaches the same scheduler by its address.
+        assert cli.main(["reproduce", "--tables", "stats", "--quick", "--quiet", "--scheduler", cluster.scheduler_address]) == 0
     for name in _DETERMINISTIC:
         assert remote.column(name) == local.column(name), name
     here = method2.statistics(scenarios=2, sizes=(20,), kinds=("simple",))
