@@ -196,7 +196,7 @@ def test_no_collision_on_seeded_scenarios(size: int, kind: str, config: FusionCo
     assert len(results) == 12
     for r in results:
         assert r.collisions == 0, f"seed {r.seed}"
-        assert r.iterations <= config.max_iterations
+        assert r.iterations <= r.max_iterations
         assert r.found, f"seed {r.seed}: {r.status}"
         assert r.min_clearance >= config.obstacle_margin - 1e-9
         assert r.min_clearance_cells > 0
@@ -207,14 +207,78 @@ def test_no_collision_on_seeded_scenarios(size: int, kind: str, config: FusionCo
 def test_terminates_within_the_iteration_limit() -> None:
     grid, start, goal = paper_2d(30, "complex")
     short = fusion.run_fusion(grid, start, goal, 3, seed=1, config=FusionConfig(max_iterations=50))
-    assert short.status == "budget_exhausted" and short.iterations == 50
+    assert short.status == "budget_exhausted" and short.iterations == short.max_iterations == 50
     assert short.obstacle_positions.shape == (51, 3, 2)
+    assert 0 < short.remaining_distance < short.plan.length
     walled = np.zeros((10, 10), dtype=bool)
     walled[5, :] = True
     none = fusion.run_fusion(walled, (0, 0), (9, 9))
     assert none.status == "no_path" and none.iterations == 0 and len(none.path) == 0
+    assert none.max_iterations == 0 and math.isnan(none.remaining_distance)
+    assert fusion.run_fusion(walled, (0, 0), (9, 9), config=FusionConfig(max_iterations=7)).max_iterations == 7
     here = fusion.run_fusion(walled, (0, 0), (0, 0))
-    assert here.found and here.iterations == 0
+    assert here.found and here.iterations == 0 and here.remaining_distance == 0.0
+
+
+# --- the iteration budget -------------------------------------------------------------------
+
+
+def block_map(size: int, blocks: int, seed: int) -> np.ndarray:
+    """An open ``size`` x ``size`` map with ``blocks`` seeded rectangles (sides size/40 to
+    size/10), none covering the corners (0, 0) and (size-1, size-1)."""
+    rng = np.random.default_rng(seed)
+    grid = np.zeros((size, size), dtype=bool)
+    for _ in range(blocks):
+        w, h = rng.integers(size // 40, size // 10 + 1, size=2)
+        x, y = rng.integers(0, size - w), rng.integers(0, size - h)
+        grid[x : x + w, y : y + h] = True
+    grid[:3, :3] = grid[-3:, -3:] = False
+    return grid
+
+
+@pytest.mark.parametrize("size,blocks", [(200, 0), (200, 8), (400, 0), (400, 16)])
+def test_the_default_budget_reaches_the_goal_on_large_maps(size: int, blocks: int) -> None:
+    grid = block_map(size, blocks, seed=size + blocks)
+    start, goal = (0, 0), (size - 1, size - 1)
+    static = fusion.run_fusion(grid, start, goal)
+    assert static.found and static.collisions == 0 and static.remaining_distance == 0.0
+    # More than the paper's 1000 steps are needed, and the automatic budget gives them.
+    assert static.iterations > 1000
+    assert static.max_iterations == max(1000, math.ceil(5 * static.plan.length / 0.2))
+    scenarios, seeds = fusion.random_scenarios(grid, start, goal, 3, 3, seed=size)
+    for r in fusion.run_fusion_many(grid, start, goal, scenarios, seeds=seeds):
+        assert r.found, f"seed {r.seed}: {r.status}, {r.remaining_distance:.1f} cells left"
+        assert r.collisions == 0 and r.apf_activations > 0
+        assert r.max_iterations == static.max_iterations and r.iterations < r.max_iterations
+
+
+def test_the_automatic_budget_is_the_documented_formula() -> None:
+    # Open 200 x 200, corner to corner: the optimised path is the straight diagonal,
+    # L = 199 sqrt 2 = 281.428 cells, so max(1000, ceil(5 L / 0.2)) = ceil(7035.71) = 7036.
+    grid = np.zeros((200, 200), dtype=bool)
+    r = fusion.run_fusion(grid, (0, 0), (199, 199))
+    assert r.plan.length == pytest.approx(199 * math.sqrt(2), rel=1e-12)
+    assert r.max_iterations == 7036
+    # The same at l = 0.5: ceil(5 * 281.428 / 0.5) = ceil(2814.28) = 2815.
+    assert fusion.run_fusion(grid, (0, 0), (199, 199), config=FusionConfig(step=0.5)).max_iterations == 2815
+    # A 40-cell route needs 5 * 40 / 0.2 = 1000 exactly; shorter ones keep the floor of 1000.
+    assert fusion.run_fusion(grid, (0, 0), (40, 0)).max_iterations == 1000
+    assert fusion.run_fusion(grid, (0, 0), (10, 0)).max_iterations == 1000
+    assert fusion.run_fusion(grid, (0, 0), (41, 0)).max_iterations == 1025
+
+
+def test_an_explicit_budget_wins() -> None:
+    grid = np.zeros((200, 200), dtype=bool)
+    r = fusion.run_fusion(grid, (0, 0), (199, 199), config=FusionConfig(max_iterations=50))
+    assert (r.status, r.iterations, r.max_iterations) == ("budget_exhausted", 50, 50)
+    # 50 steps of 0.2 along the straight diagonal: 10 cells flown, the rest remains.
+    assert r.remaining_distance == pytest.approx(199 * math.sqrt(2) - 10.0, abs=1e-9)
+    assert math.isnan(r.length) and np.allclose(r.path[-1], 10.0 / math.sqrt(2))
+    # The paper's 1000 stop a flight that needs 1408 steps, 200 cells along.
+    paper = fusion.run_fusion(grid, (0, 0), (199, 199), config=fusion_experiments.PAPER_CONFIG)
+    assert (paper.status, paper.iterations, paper.max_iterations) == ("budget_exhausted", 1000, 1000)
+    assert paper.remaining_distance == pytest.approx(199 * math.sqrt(2) - 200.0, abs=1e-6)
+    assert fusion.run_fusion(grid, (0, 0), (199, 199), config=FusionConfig(max_iterations=10_000)).max_iterations == 10_000
 
 
 def test_static_flight_follows_the_optimised_path() -> None:
@@ -279,7 +343,9 @@ def test_releases_the_interpreter() -> None:
         ("step", -0.2),
         ("step", math.nan),
         ("max_iterations", 0),
+        ("max_iterations", -1),
         ("max_iterations", -5),
+        ("max_iterations", 10_000_001),
         ("attractive_gain", -30.0),
         ("repulsive_gain", math.nan),
         ("influence_distance", 0.0),
@@ -303,7 +369,7 @@ def test_bad_config_values_name_the_parameter(name: str, value: object) -> None:
         FusionConfig(**{name: value})
 
 
-@pytest.mark.parametrize("name,value", [("max_iterations", 10.5), ("max_iterations", True), ("step", "0.2"), ("field", 3)])
+@pytest.mark.parametrize("name,value", [("max_iterations", 10.5), ("max_iterations", 2.5), ("max_iterations", True), ("max_iterations", "1000"), ("step", "0.2"), ("field", 3)])
 def test_wrong_config_types_name_the_parameter(name: str, value: object) -> None:
     with pytest.raises(TypeError, match=f"^{name}"):
         FusionConfig(**{name: value})
@@ -311,9 +377,10 @@ def test_wrong_config_types_name_the_parameter(name: str, value: object) -> None
 
 def test_config_defaults_are_table_5() -> None:
     c = FusionConfig()
-    assert (c.attractive_gain, c.repulsive_gain, c.influence_distance, c.step, c.max_iterations, c.smoothing) == (
-        30.0, 10.0, 4.0, 0.2, 1000, 0.7,
-    )
+    assert (c.attractive_gain, c.repulsive_gain, c.influence_distance, c.step, c.smoothing) == (30.0, 10.0, 4.0, 0.2, 0.7)
+    # The iteration limit is automatic by default; the reproduction sets Table 5's 1000.
+    assert c.max_iterations is None and FusionConfig(max_iterations=None) == c
+    assert fusion_experiments.PAPER_CONFIG == c.replace(max_iterations=1000)
     assert c.replace(step=0.1).step == 0.1
     with pytest.raises(TypeError, match="^config"):
         fusion.run_fusion(np.zeros((4, 4)), (0, 0), (3, 3), config={"step": 0.2})

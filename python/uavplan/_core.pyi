@@ -125,7 +125,8 @@ def apf_field(
 # (plan, outcomes): plan = (status, grid path, expanded, generated, elapsed_s, stages or None);
 # each outcome = (status "found" | "budget_exhausted" | "no_path", trajectory, times, iterations,
 # path_length, min_clearance_cells, min_clearance_obstacles, apf_activations, apf_iterations,
-# local_minima, oscillations, escapes, escape_failures, collisions, obstacle_positions, elapsed_s)
+# local_minima, oscillations, escapes, escape_failures, collisions, obstacle_positions, elapsed_s,
+# remaining_distance, max_iterations)
 def fusion_run(
     grid: _ArrayLike, start: Sequence[int], goal: Sequence[int], scenarios: Sequence[Sequence[Any]], config: Any
 ) -> tuple[tuple[Any, ...], list[tuple[Any, ...]]]: ...

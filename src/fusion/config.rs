@@ -5,8 +5,21 @@ use crate::invalid;
 use crate::path::polyline::PolylineOptions;
 use crate::search::Heuristic;
 
-/// Most iterations a run may take (`max_iterations`): the trajectory records every one.
+/// Most iterations a run may take (`max_iterations`, given or automatic): the trajectory
+/// records every one.
 pub const MAX_ITERATIONS: u64 = 10_000_000;
+
+/// The automatic budget's floor: the paper's "maximum iterations 1000" (Table 5), so that a
+/// short route gets at least what the paper gave every run.
+pub const AUTO_BUDGET_MIN: u64 = 1000;
+
+/// The automatic budget's multiple k of the iterations the planned route needs (L / step).
+/// Following the route takes ceil(L / step) iterations; the safety layer's half steps alone can
+/// double that, and waiting for a crossing obstacle, the field's detours and the escapes' A*
+/// detours (each followed for at most 2 `stall_window` iterations) add more. The moving-obstacle
+/// flights of the paper maps need at most about 1.5 L / step (docs/results), so k = 5 leaves
+/// three times that margin while still ending a UAV that is truly stuck.
+pub const AUTO_BUDGET_FACTOR: f64 = 5.0;
 
 /// Most iterations of the obstacles' future one safety check may look ahead
 /// (`prediction_horizon / dt`, 20 by default); every candidate motion of every iteration rolls
@@ -14,15 +27,19 @@ pub const MAX_ITERATIONS: u64 = 10_000_000;
 pub const MAX_HORIZON_STEPS: f64 = 10_000.0;
 
 /// Every parameter of a fusion run. `Default` is the paper's Table 5 (k = 30, m = 10, p0 = 4,
-/// l = 0.2, 1000 iterations, a = 0.7) plus our choices for what the paper leaves open.
+/// l = 0.2, a = 0.7) plus our choices for what the paper leaves open, except the iteration
+/// limit: Table 5's fixed 1000 steps of 0.2 reach only 200 cells, so by default the budget
+/// follows the planned route ([`FusionConfig::iteration_budget`]); the paper's reproduction
+/// sets `max_iterations: Some(1000)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FusionConfig {
     /// Gains, influence distance, smoothing and decay of the potential fields.
     pub field: FieldParams,
     /// Step size l (cells per iteration).
     pub step: f64,
-    /// Iteration limit of the simulation, 1 to [`MAX_ITERATIONS`].
-    pub max_iterations: u64,
+    /// Iteration limit of the simulation, 1 to [`MAX_ITERATIONS`]; `None`: automatic, from the
+    /// planned route's length ([`FusionConfig::iteration_budget`]).
+    pub max_iterations: Option<u64>,
     /// Distance along the path from the UAV's projection to the attraction target; the target
     /// is also kept within this distance of the UAV. Must stay below 1/alpha.
     pub look_ahead: f64,
@@ -50,7 +67,7 @@ impl Default for FusionConfig {
         Self {
             field: FieldParams::default(),
             step: 0.2,
-            max_iterations: 1000,
+            max_iterations: None,
             look_ahead: 2.0,
             safety_threshold: 2.0,
             obstacle_margin: 0.1,
@@ -69,11 +86,13 @@ impl FusionConfig {
     pub fn validate(&self) -> Result<()> {
         self.field.validate()?;
         positive("step", self.step)?;
-        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
-            return Err(invalid!(
-                "max_iterations: must be an integer from 1 to {MAX_ITERATIONS}, got {}",
-                self.max_iterations
-            ));
+        if let Some(n) = self.max_iterations {
+            if !(1..=MAX_ITERATIONS).contains(&n) {
+                return Err(invalid!(
+                    "max_iterations: must be an integer from 1 to {MAX_ITERATIONS} or None \
+                     (automatic), got {n}"
+                ));
+            }
         }
         positive("look_ahead", self.look_ahead)?;
         let reach = self.field.attraction_reach();
@@ -126,6 +145,30 @@ impl FusionConfig {
         self.step / self.speed
     }
 
+    /// The iteration limit of a flight along a planned route of `route_length` cells: the given
+    /// `max_iterations`, or automatically max([`AUTO_BUDGET_MIN`],
+    /// ceil([`AUTO_BUDGET_FACTOR`] route_length / step)), at most [`MAX_ITERATIONS`].
+    ///
+    /// ```
+    /// use _core::fusion::FusionConfig;
+    /// let auto = FusionConfig::default();
+    /// assert_eq!(auto.iteration_budget(10.0), 1000); // 5 * 10 / 0.2 = 250 < 1000
+    /// assert_eq!(auto.iteration_budget(199.0 * 2f64.sqrt()), 7036); // ceil(7035.71)
+    /// let paper = FusionConfig { max_iterations: Some(1000), ..auto };
+    /// assert_eq!(paper.iteration_budget(1e4), 1000);
+    /// ```
+    pub fn iteration_budget(&self, route_length: f64) -> u64 {
+        if let Some(n) = self.max_iterations {
+            return n;
+        }
+        let need = (AUTO_BUDGET_FACTOR * route_length / self.step).ceil();
+        if need.is_nan() {
+            return AUTO_BUDGET_MIN;
+        }
+        // `as` saturates; the float comparison keeps 1e7 exact.
+        (need.min(MAX_ITERATIONS as f64) as u64).max(AUTO_BUDGET_MIN)
+    }
+
     /// Iterations the prediction horizon spans, ceil(prediction_horizon / dt).
     pub fn horizon_steps(&self) -> f64 {
         (self.prediction_horizon / self.dt()).ceil()
@@ -141,8 +184,10 @@ mod tests {
         type Spoil = fn(&mut FusionConfig);
         let cases: [(&str, Spoil); 10] = [
             ("step", |c| c.step = 0.0),
-            ("max_iterations", |c| c.max_iterations = 0),
-            ("max_iterations", |c| c.max_iterations = MAX_ITERATIONS + 1),
+            ("max_iterations", |c| c.max_iterations = Some(0)),
+            ("max_iterations", |c| {
+                c.max_iterations = Some(MAX_ITERATIONS + 1)
+            }),
             ("prediction_horizon", |c| c.prediction_horizon = 1e6),
             // A tiny step makes the default 4 s horizon 4e7 iterations.
             ("prediction_horizon", |c| c.step = 1e-7),
@@ -175,5 +220,39 @@ mod tests {
             ..FusionConfig::default()
         };
         assert!(at_limit.validate().is_ok());
+        for n in [1, MAX_ITERATIONS] {
+            let c = FusionConfig {
+                max_iterations: Some(n),
+                ..FusionConfig::default()
+            };
+            assert!(c.validate().is_ok(), "{n}");
+        }
+    }
+
+    #[test]
+    fn the_automatic_budget_follows_the_route() {
+        let auto = FusionConfig::default();
+        assert_eq!(auto.max_iterations, None);
+        // Short routes keep the paper's 1000: 5 * 40 / 0.2 = 1000 exactly, 40.01 needs more.
+        assert_eq!(auto.iteration_budget(0.0), AUTO_BUDGET_MIN);
+        assert_eq!(auto.iteration_budget(40.0), 1000);
+        assert_eq!(auto.iteration_budget(40.01), 1001);
+        // The 200 x 200 diagonal: 199 sqrt 2 = 281.43 cells, 5 * 281.43 / 0.2 = 7035.71.
+        assert_eq!(auto.iteration_budget(199.0 * 2f64.sqrt()), 7036);
+        // The step scales it: l = 0.5 halves 5 * 400 / l.
+        let coarse = FusionConfig { step: 0.5, ..auto };
+        assert_eq!(coarse.iteration_budget(400.0), 4000);
+        // Capped at MAX_ITERATIONS, never above, whatever the route.
+        assert_eq!(auto.iteration_budget(1e9), MAX_ITERATIONS);
+        assert_eq!(auto.iteration_budget(f64::INFINITY), MAX_ITERATIONS);
+        assert_eq!(auto.iteration_budget(f64::NAN), AUTO_BUDGET_MIN);
+        // An explicit limit wins, below or above the automatic one.
+        for n in [50, 1000, 123_456] {
+            let c = FusionConfig {
+                max_iterations: Some(n),
+                ..auto
+            };
+            assert_eq!(c.iteration_budget(281.0), n);
+        }
     }
 }

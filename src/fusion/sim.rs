@@ -20,7 +20,7 @@ const FORCE_EPS: f64 = 1e-9;
 pub enum FusionStatus {
     /// The UAV reached the goal.
     Found,
-    /// `max_iterations` were spent before the goal.
+    /// The iteration budget (`FusionOutcome::max_iterations`) was spent before the goal.
     BudgetExhausted,
     /// The global search found no path; nothing was flown.
     NoPath,
@@ -47,6 +47,14 @@ pub struct FusionOutcome {
     pub times: Vec<f64>,
     /// Iterations (steps of at most l, waiting included) until the goal or the limit.
     pub iterations: u64,
+    /// The iteration budget this flight had: `FusionConfig::iteration_budget` of the optimised
+    /// route's length (the given `max_iterations`, or the automatic one); for `NoPath` the
+    /// given one, or 0 when automatic (there is no route to size it by).
+    pub max_iterations: u64,
+    /// How far the UAV still was from the goal at the end, along the route: its distance to its
+    /// progress point on the route (the farthest projection reached) plus the route's length
+    /// beyond that point. 0 at the goal; NaN for `NoPath`.
+    pub remaining_distance: f64,
     /// Length of the trajectory.
     pub path_length: f64,
     /// Smallest distance between the trajectory and a blocked cell's square (inf: none).
@@ -93,6 +101,8 @@ pub fn simulate(
             trajectory: vec![],
             times: vec![],
             iterations: 0,
+            max_iterations: config.max_iterations.unwrap_or(0),
+            remaining_distance: f64::NAN,
             path_length: 0.0,
             min_clearance_cells: f64::INFINITY,
             min_clearance_obstacles: vec![f64::INFINITY; tracks.len()],
@@ -140,6 +150,8 @@ pub(super) struct Sim<'a> {
     pub(super) cfg: &'a FusionConfig,
     pub(super) tracks: Vec<Track>,
     pub(super) route: Route,
+    /// The iteration limit, resolved from the route's length.
+    budget: u64,
     /// Progress: arc length of the UAV on the route (exact while on it, else its projection).
     pub(super) s: f64,
     pub(super) on_path: bool,
@@ -168,11 +180,14 @@ impl<'a> Sim<'a> {
         let q = route.pts[0];
         let goal = route.pts[route.pts.len() - 1];
         let k = tracks.len();
+        let budget = cfg.iteration_budget(route.total());
         let out = FusionOutcome {
             status: FusionStatus::BudgetExhausted,
             trajectory: vec![[q.x, q.y]],
             times: vec![0.0],
             iterations: 0,
+            max_iterations: budget,
+            remaining_distance: route.total(),
             path_length: 0.0,
             min_clearance_cells: f64::INFINITY,
             min_clearance_obstacles: vec![f64::INFINITY; k],
@@ -198,6 +213,7 @@ impl<'a> Sim<'a> {
             cfg,
             tracks,
             route,
+            budget,
             s: 0.0,
             on_path: true,
             rejoin: None,
@@ -218,7 +234,7 @@ impl<'a> Sim<'a> {
         if self.q == self.goal {
             self.out.status = FusionStatus::Found;
         }
-        while self.out.status != FusionStatus::Found && self.tick < self.cfg.max_iterations {
+        while self.out.status != FusionStatus::Found && self.tick < self.budget {
             let t0 = self.tick as f64 * dt;
             let c0: Vec<Point> = self.tracks.iter().map(|t| t.at(t0)).collect();
             let c1: Vec<Point> = self.tracks.iter().map(|t| t.at(t0 + dt)).collect();
@@ -246,6 +262,16 @@ impl<'a> Sim<'a> {
             }
         }
         self.out.iterations = self.tick;
+        self.out.remaining_distance = self.remaining_distance();
+    }
+
+    /// The distance still to fly along the route: to the progress point, then beyond it.
+    fn remaining_distance(&self) -> f64 {
+        if self.q == self.goal {
+            return 0.0;
+        }
+        let s = self.s.min(self.route.total());
+        (self.q - self.route.at(s)).norm() + (self.route.total() - s)
     }
 
     /// Step 4 and the switches of steps 5 and 6: the field takes over when a moving obstacle's
@@ -410,6 +436,8 @@ mod tests {
         let length = 9.0 * 2f64.sqrt();
         assert!((out.path_length - length).abs() < 1e-9);
         assert_eq!(out.iterations, (length / cfg.step).ceil() as u64);
+        // A short route keeps the automatic budget's floor, the paper's 1000.
+        assert_eq!((out.max_iterations, out.remaining_distance), (1000, 0.0));
         assert_eq!((out.apf_activations, out.collisions), (0, 0));
         assert_eq!(out.trajectory.last(), Some(&[9.0, 9.0]));
         assert_eq!(out.times.len(), out.trajectory.len());
@@ -419,14 +447,17 @@ mod tests {
     fn the_iteration_limit_is_a_spent_budget() {
         let g = OccupancyGrid::empty(&[10, 10]).unwrap();
         let cfg = FusionConfig {
-            max_iterations: 5,
+            max_iterations: Some(5),
             ..FusionConfig::default()
         };
         let out = simulate(&g, &plan(&g, [0, 0], [9, 9], &cfg), &[], &cfg).unwrap();
         assert_eq!(
-            (out.status, out.iterations),
-            (FusionStatus::BudgetExhausted, 5)
+            (out.status, out.iterations, out.max_iterations),
+            (FusionStatus::BudgetExhausted, 5, 5)
         );
+        // Five steps of 0.2 along the straight diagonal leave 9 sqrt 2 - 1.
+        let left = 9.0 * 2f64.sqrt() - 1.0;
+        assert!((out.remaining_distance - left).abs() < 1e-9, "{out:?}");
         assert_eq!(out.status.as_str(), "budget_exhausted");
         assert_eq!(FusionStatus::Found.as_str(), "found");
     }
@@ -459,7 +490,7 @@ mod tests {
     fn seeded_scenarios_never_collide_and_terminate() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let mut cfg = FusionConfig {
-            max_iterations: 600,
+            max_iterations: Some(600),
             ..FusionConfig::default()
         };
         let (mut runs, mut reached) = (0, 0);
@@ -472,7 +503,10 @@ mod tests {
                 let obstacles = crossing_obstacles(&stages.third, 20, 2 + map % 3, &mut rng);
                 let out = simulate(&g, &p, &obstacles, &cfg).unwrap();
                 assert_eq!(out.collisions, 0, "map {map} {kind:?}");
-                assert!(out.iterations <= cfg.max_iterations);
+                assert!(out.iterations <= out.max_iterations && out.max_iterations == 600);
+                if out.status == FusionStatus::BudgetExhausted {
+                    assert!(out.remaining_distance > 0.0);
+                }
                 assert!(out.min_clearance_cells > 0.0);
                 let again = simulate(&g, &p, &obstacles, &cfg).unwrap();
                 assert_eq!(
@@ -484,5 +518,29 @@ mod tests {
             }
         }
         assert!(runs > 10 && reached * 10 >= runs * 8, "{reached}/{runs}");
+    }
+
+    #[test]
+    fn the_automatic_budget_reaches_the_end_of_a_long_route() {
+        // 299 cells straight need 1495 steps of 0.2; the paper's 1000 end 200 cells along.
+        let g = OccupancyGrid::empty(&[300, 3]).unwrap();
+        let auto = FusionConfig::default();
+        let p = plan(&g, [0, 1], [299, 1], &auto);
+        let out = simulate(&g, &p, &[], &auto).unwrap();
+        assert_eq!(out.status, FusionStatus::Found);
+        // (one more when the summed steps fall a rounding error short)
+        assert!(out.iterations.abs_diff(1495) <= 1, "{}", out.iterations);
+        assert_eq!(out.max_iterations, 7475); // ceil(5 * 299 / 0.2)
+        assert_eq!(out.remaining_distance, 0.0);
+        let paper = FusionConfig {
+            max_iterations: Some(1000),
+            ..auto
+        };
+        let out = simulate(&g, &p, &[], &paper).unwrap();
+        assert_eq!(
+            (out.status, out.iterations, out.max_iterations),
+            (FusionStatus::BudgetExhausted, 1000, 1000)
+        );
+        assert!((out.remaining_distance - 99.0).abs() < 1e-9, "{out:?}");
     }
 }

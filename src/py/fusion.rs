@@ -39,12 +39,16 @@ fn attr<'py, T: FromPyObjectOwned<'py>>(
 /// Reads and validates a FusionConfig-like object.
 fn config(obj: &Bound<'_, PyAny>) -> PyResult<FusionConfig> {
     let num = |name: &str| attr::<f64>(obj, name, "a real number");
-    let max_iterations: i64 = attr(obj, "max_iterations", "an integer")?;
-    let max_iterations = u64::try_from(max_iterations).map_err(|_| {
-        PyValueError::new_err(format!(
-            "max_iterations: must be a positive integer, got {max_iterations}"
-        ))
-    })?;
+    let max_iterations: Option<i64> = attr(obj, "max_iterations", "an integer or None")?;
+    let max_iterations = max_iterations
+        .map(|n| {
+            u64::try_from(n).map_err(|_| {
+                PyValueError::new_err(format!(
+                    "max_iterations: must be a positive integer or None (automatic), got {n}"
+                ))
+            })
+        })
+        .transpose()?;
     let stall_window: i64 = attr(obj, "stall_window", "an integer")?;
     let stall_window = usize::try_from(stall_window).map_err(|_| {
         PyValueError::new_err(format!(
@@ -312,7 +316,8 @@ fn plan_tuple<'py>(py: Python<'py>, plan: &GlobalPlan) -> PyResult<Bound<'py, Py
 
 /// (status, trajectory, times, iterations, path_length, min_clearance_cells,
 /// min_clearance_obstacles, apf_activations, apf_iterations, local_minima, oscillations,
-/// escapes, escape_failures, collisions, obstacle_positions (T, K, 2), elapsed_s)
+/// escapes, escape_failures, collisions, obstacle_positions (T, K, 2), elapsed_s,
+/// remaining_distance, max_iterations)
 fn outcome_tuple<'py>(py: Python<'py>, o: &FusionOutcome) -> PyResult<Bound<'py, PyTuple>> {
     let k = o.min_clearance_obstacles.len();
     let rows = o
@@ -339,6 +344,8 @@ fn outcome_tuple<'py>(py: Python<'py>, o: &FusionOutcome) -> PyResult<Bound<'py,
         o.collisions.into_pyobject(py)?.into_any(),
         positions.into_any(),
         o.elapsed_s.into_pyobject(py)?.into_any(),
+        o.remaining_distance.into_pyobject(py)?.into_any(),
+        o.max_iterations.into_pyobject(py)?.into_any(),
     ];
     PyTuple::new(py, items)
 }

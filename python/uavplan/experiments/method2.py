@@ -13,6 +13,11 @@ flown trajectory's and its iterations are simulation steps (each at most l = 0.2
 paper's fusion iterations equal its path length / 0.2 to within one step on 7 of 8 maps, which is
 why we read them as steps; its improved-A* iterations match no such relation and are read as
 search iterations.
+
+Every experiment here flies with :data:`PAPER_CONFIG` unless given another config: Table 5's
+values including its fixed "maximum iterations 1000", where :class:`FusionConfig` otherwise
+sizes the budget from the path (``max_iterations=None``). Our paper maps' paths are at most
+about 75 cells long, well within 1000 steps of 0.2.
 """
 from __future__ import annotations
 
@@ -39,6 +44,7 @@ from .table import Output, Report, Settings, Size, Table, percent, run_all
 
 __all__ = [
     "FIELD_VARIANTS",
+    "PAPER_CONFIG",
     "PAPER_TABLE5",
     "PAPER_TABLE6",
     "PAPER_TABLE7",
@@ -62,6 +68,10 @@ PAPER_TABLE5 = (
     ("Maximum iterations", "max_iterations", 1000),
     ("Smoothing factor a", "smoothing", 0.7),
 )
+
+# The configuration of the reproduction: FusionConfig's defaults are Table 5's except the
+# iteration limit, automatic there (sized from the path) and the paper's fixed 1000 here.
+PAPER_CONFIG = FusionConfig(max_iterations=1000)
 
 # Paper, Tables 6 (simple maps) and 7 (complex maps): per map size, (path length / m,
 # iterations) of the improved A* and of the fusion. As in Tables 2 and 3, the paper's second
@@ -139,9 +149,9 @@ def table4() -> Table:
     )
 
 
-def table5(config: FusionConfig = FusionConfig()) -> Table:
+def table5(config: FusionConfig = PAPER_CONFIG) -> Table:
     """Table 5: the paper's parameters beside the values used, and every parameter we chose."""
-    rows = [(label, value, getattr(config, name), "paper, Table 5") for label, name, value in PAPER_TABLE5]
+    rows = [(label, value, _used(config, name), "paper, Table 5") for label, name, value in PAPER_TABLE5]
     width = config.influence_distance if config.repulsion_width is None else config.repulsion_width
     ours = (
         ("Decay factor alpha (1/cells)", config.decay, "not in the paper; 1/alpha = 4 cells bounds the attraction's reach"),
@@ -166,18 +176,24 @@ def table5(config: FusionConfig = FusionConfig()) -> Table:
     )
 
 
-def table6(*, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()) -> Table:
+def _used(config: FusionConfig, name: str) -> object:
+    """The value of ``config``'s field ``name`` as Table 5 shows it (the automatic budget by name)."""
+    value = getattr(config, name)
+    return "automatic: max(1000, ceil(5 L / l))" if name == "max_iterations" and value is None else value
+
+
+def table6(*, obstacle_scenarios: int = 20, config: FusionConfig = PAPER_CONFIG) -> Table:
     """Table 6: improved A* (method 1) against the fusion on the four simple maps."""
     return comparison("simple", obstacle_scenarios=obstacle_scenarios, config=config)[0]
 
 
-def table7(*, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()) -> Table:
+def table7(*, obstacle_scenarios: int = 20, config: FusionConfig = PAPER_CONFIG) -> Table:
     """Table 7: improved A* (method 1) against the fusion on the four complex maps."""
     return comparison("complex", obstacle_scenarios=obstacle_scenarios, config=config)[0]
 
 
 def comparison(
-    kind: str, *, obstacle_scenarios: int = 20, config: FusionConfig = FusionConfig()
+    kind: str, *, obstacle_scenarios: int = 20, config: FusionConfig = PAPER_CONFIG
 ) -> tuple[Table, list[tuple[str, np.ndarray, np.ndarray, FusionResult]]]:
     """Table 6 (``kind="simple"``) or 7 (``"complex"``) and the runs behind it, one
     ``(label, grid, improved_trajectory, fusion_result)`` per map, for
@@ -190,7 +206,7 @@ def comparison(
     return output.tables[0][1], runs
 
 
-def claims(*, config: FusionConfig = FusionConfig()) -> Table:
+def claims(*, config: FusionConfig = PAPER_CONFIG) -> Table:
     """Whether the paper's claims on Tables 6 and 7 hold on our eight maps: the fusion's path is
     shorter (by up to 8.67 %) and takes fewer iterations (by up to 60.49 %) than the improved
     A*'s. Iterations are compared as the paper's tables do (fusion steps against A*
@@ -255,7 +271,7 @@ def statistics(
     seed: int = 0,
     sizes: Sequence[int] = PAPER_SIZES,
     kinds: Sequence[str] = PAPER_KINDS,
-    config: FusionConfig = FusionConfig(),
+    config: FusionConfig = PAPER_CONFIG,
     progress: bool = False,
     executor: Optional[Executor] = None,
 ) -> Table:
@@ -311,7 +327,7 @@ def apf_comparison(
     seed: int = 0,
     sizes: Sequence[int] = PAPER_SIZES,
     kinds: Sequence[str] = PAPER_KINDS,
-    config: FusionConfig = FusionConfig(),
+    config: FusionConfig = PAPER_CONFIG,
     progress: bool = False,
     executor: Optional[Executor] = None,
 ) -> Table:
@@ -580,12 +596,18 @@ def _scenario_notes(scenarios: int, seed: int, config: FusionConfig) -> tuple[st
         f"obstacles from uavplan.methods.fusion.random_scenarios (seed {seed}): discs of radius 0.4-0.8 at 0.2-0.6 cells/s crossing the "
         "optimised path, alternately bouncing (constant velocity, reflected at the map border, flying over blocks) and looping "
         "(3-4 waypoints around a path point, in free space).",
-        f"UAV: {config.speed:g} cells/s, step {config.step:g}, at most {config.max_iterations} iterations; time to goal in seconds "
+        f"UAV: {config.speed:g} cells/s, step {config.step:g}, at most {_budget(config)} iterations; time to goal in seconds "
         "(an iteration lasts step / speed).",
         "Collisions: (iteration, obstacle) pairs closer than the radius, plus iterations touching a blocked cell. Clearance: "
         "distance from the UAV to a moving disc's surface (min over the flight), to blocked squares for cells. Extra length: "
         "flown length against the same map's flight without obstacles, reached flights only.",
     )
+
+
+def _budget(config: FusionConfig) -> str:
+    if config.max_iterations is None:
+        return "max(1000, ceil(5 L / step)) (automatic, L: the optimised path's length)"
+    return str(config.max_iterations)
 
 
 # --- Reports --------------------------------------------------------------------------------
@@ -597,16 +619,16 @@ def _scenarios(settings: Settings, full: int) -> int:
 
 def _report_comparison(number: int, settings: Settings) -> Output:
     kind, paper = ("simple", PAPER_TABLE6) if number == 6 else ("complex", PAPER_TABLE7)
-    return _comparison(number, kind, paper, _scenarios(settings, 20), FusionConfig(), settings.seed)[0]
+    return _comparison(number, kind, paper, _scenarios(settings, 20), PAPER_CONFIG, settings.seed)[0]
 
 
 def _report_claims(settings: Settings, cache: dict) -> Output:
-    table, decided = _claims(FusionConfig(), settings.seed)
+    table, decided = _claims(PAPER_CONFIG, settings.seed)
     return Output((("fusion_claims", table),), decided)
 
 
 def _report_statistics(settings: Settings, cache: dict) -> Output:
-    table, decided = _statistics(settings, _scenarios(settings, 30), PAPER_SIZES, PAPER_KINDS, FusionConfig())
+    table, decided = _statistics(settings, _scenarios(settings, 30), PAPER_SIZES, PAPER_KINDS, PAPER_CONFIG)
     return Output((("fusion_statistics", table),), decided)
 
 

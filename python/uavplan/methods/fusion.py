@@ -11,7 +11,7 @@ Table 4, step by step, and where each step happens (all in the Rust core, interp
 4.-7. the flight: ``field::fusion::simulate``. A point UAV follows the optimised path in steps of
    at most ``step``; within ``safety_threshold`` of a moving obstacle the improved potential
    field (:func:`apf_field`) steers it until the way is clear, then it rejoins the path; it stops
-   at the goal or after ``max_iterations``.
+   at the goal or after ``max_iterations`` (by default sized from the optimised path's length).
 
 Every step is checked before it is taken: it must pass :func:`uavplan.line_of_sight` (corner
 rule) and keep ``obstacle_margin`` from every moving disc over the whole step. Collisions are
@@ -60,7 +60,17 @@ _STR_FIELDS = {"field": ("improved", "traditional")}
 @dataclass(frozen=True)
 class FusionConfig:
     """Every parameter of method 2 (cells, seconds). Defaults: the paper's Table 5 (k = 30,
-    m = 10, p0 = 4, l = 0.2, 1000 iterations, a = 0.7) and our choices for the rest.
+    m = 10, p0 = 4, l = 0.2, a = 0.7) and our choices for the rest.
+
+    ``max_iterations``: the flight's iteration limit, an integer from 1 to 10**7, or ``None``
+    (the default): automatic, max(1000, ceil(5 L / step)) for the optimised path of length L,
+    at most 10**7. Table 5's fixed 1000 steps of l = 0.2 cover only 200 cells, so a longer
+    flight would stop with "budget_exhausted" although nothing went wrong; following the path
+    takes L / step steps, and the factor 5 leaves room for the safety layer's half steps,
+    waiting for crossing obstacles and detours (the paper maps' moving-obstacle flights take
+    about 1.2 L / step on average). The reproduction of the paper's tables
+    (:mod:`uavplan.experiments.method2`) sets the paper's 1000. The budget a flight had is
+    :attr:`FusionResult.max_iterations`.
 
     ``decay`` (alpha) and ``look_ahead``: the improved attraction a k rho e^(-alpha rho) pulls
     toward its target only for rho < 1/alpha; the target (``look_ahead`` along the path beyond
@@ -80,7 +90,7 @@ class FusionConfig:
     repulsive_gain: float = 10.0
     influence_distance: float = 4.0
     step: float = 0.2
-    max_iterations: int = 1000
+    max_iterations: Optional[int] = None
     smoothing: float = 0.7
     decay: float = 0.25
     look_ahead: float = 2.0
@@ -101,8 +111,11 @@ class FusionConfig:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             if f.name in _INT_FIELDS:
+                if f.name == "max_iterations" and value is None:
+                    continue
                 if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-                    raise TypeError(f"{f.name}: expected an integer, got {value!r} ({type(value).__name__})")
+                    accepted = "an integer or None (automatic)" if f.name == "max_iterations" else "an integer"
+                    raise TypeError(f"{f.name}: expected {accepted}, got {value!r} ({type(value).__name__})")
             elif f.name in ("field", "heuristic"):
                 if not isinstance(value, str):
                     raise TypeError(f"{f.name}: expected a string, got {value!r} ({type(value).__name__})")
@@ -187,7 +200,12 @@ class FusionResult(Result):
     """One flight (Table 4, steps 4 to 7).
 
     ``status``: "found" (the goal was reached), "budget_exhausted" (``max_iterations`` ran
-    out) or "no_path" (the global search failed). ``path`` (N, 2) with ``times`` (N,) in
+    out) or "no_path" (the global search failed). ``max_iterations``: the budget this flight
+    had, the config's or the automatic one resolved from the optimised path (0 for "no_path"
+    with the automatic budget). ``remaining_distance`` (cells): how far the UAV still was from
+    the goal at the end, along the optimised path: its distance to its progress point on it
+    (the farthest projection reached) plus the path's length beyond; 0 at the goal, NaN for
+    "no_path". ``path`` (N, 2) with ``times`` (N,) in
     seconds: the flown trajectory, the start, every iteration's end and every path node passed
     within one; ``length`` and ``turning_angle_deg`` are its metrics (NaN when the goal was not
     reached). ``iterations``: steps taken (each at most ``step`` long, waiting included). ``min_clearance_cells``:
@@ -212,6 +230,8 @@ class FusionResult(Result):
     escape_failures: int
     collisions: int
     obstacle_positions: np.ndarray = field(repr=False)
+    remaining_distance: float
+    max_iterations: int
     plan: GlobalPlan = field(repr=False)
     obstacles: tuple[MovingObstacle, ...] = field(repr=False)
     config: FusionConfig = field(repr=False)
@@ -545,7 +565,7 @@ def _plan(raw: tuple) -> GlobalPlan:
 
 def _result(raw: tuple, plan: GlobalPlan, obstacles: tuple, config: FusionConfig, seed: Optional[int]) -> FusionResult:
     (status, trajectory, times, iterations, length, clear_cells, clear_obs, activations, apf_iterations,
-     minima, oscillations, escapes, failures, collisions, positions, elapsed) = raw
+     minima, oscillations, escapes, failures, collisions, positions, elapsed, remaining, budget) = raw
     found = status == "found"
     return FusionResult(
         status=status,
@@ -565,6 +585,8 @@ def _result(raw: tuple, plan: GlobalPlan, obstacles: tuple, config: FusionConfig
         escape_failures=int(failures),
         collisions=int(collisions),
         obstacle_positions=_frozen(positions),
+        remaining_distance=float(remaining),
+        max_iterations=int(budget),
         plan=plan,
         obstacles=obstacles,
         config=config,
