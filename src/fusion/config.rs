@@ -16,9 +16,10 @@ pub const AUTO_BUDGET_MIN: u64 = 1000;
 /// The automatic budget's multiple k of the iterations the planned route needs (L / step).
 /// Following the route takes ceil(L / step) iterations; the safety layer's half steps alone can
 /// double that, and waiting for a crossing obstacle, the field's detours and the escapes' A*
-/// detours (each followed for at most 2 `stall_window` iterations) add more. The moving-obstacle
-/// flights of the paper maps need at most about 1.5 L / step (docs/results), so k = 5 leaves
-/// three times that margin while still ending a UAV that is truly stuck.
+/// detours (each followed for at most 2 `stall_window` iterations) add more. The 240 seeded
+/// moving-obstacle flights of the statistics study (8 paper maps x 30 scenarios, seed 0) take
+/// 1.23 L / step on average and 1.93 at most, so k = 5 leaves more than twice the worst while
+/// a UAV that is truly stuck still stops after a bounded flight.
 pub const AUTO_BUDGET_FACTOR: f64 = 5.0;
 
 /// Most iterations of the obstacles' future one safety check may look ahead

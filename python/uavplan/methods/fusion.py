@@ -67,8 +67,8 @@ class FusionConfig:
     at most 10**7. Table 5's fixed 1000 steps of l = 0.2 cover only 200 cells, so a longer
     flight would stop with "budget_exhausted" although nothing went wrong; following the path
     takes L / step steps, and the factor 5 leaves room for the safety layer's half steps,
-    waiting for crossing obstacles and detours (the paper maps' moving-obstacle flights take
-    about 1.2 L / step on average). The reproduction of the paper's tables
+    waiting for crossing obstacles and detours (the 240 seeded moving-obstacle flights of
+    :func:`uavplan.experiments.method2.statistics` take 1.23 L / step on average, 1.93 at most). The reproduction of the paper's tables
     (:mod:`uavplan.experiments.method2`) sets the paper's 1000. The budget a flight had is
     :attr:`FusionResult.max_iterations`.
 
