@@ -279,7 +279,7 @@ def _variants(base):
     """The same blocked pattern as `base` (bool) in many dtypes and memory layouts."""
     rng = np.random.default_rng(0)
     nonzero_int = np.where(base, rng.choice([-3, 1, 2, 255], size=base.shape), 0)
-    nonzero_float = np.where(base, rng.choice([0.25, -2.0, 1e5, np.inf, np.nan], base.shape), 0.0)
+    nonzero_float = np.where(base, rng.choice([0.25, -2.0, 1e5, np.inf, -np.inf], base.shape), 0.0)
     nonzero_float[~base] = np.where(rng.random((~base).sum()) < 0.5, 0.0, -0.0)
     big = np.zeros(tuple(2 * n + 1 for n in base.shape), dtype=bool)
     big[tuple(slice(1, None, 2) for _ in base.shape)] = base
@@ -319,10 +319,12 @@ def test_dtypes_and_layouts_give_identical_results(shape):
 
 
 def test_nonzero_means_blocked():
-    arr = np.array([[0.0, -0.0, 0.5], [np.nan, -1.0, 1e-300]])
+    arr = np.array([[0.0, -0.0, 0.5], [np.inf, -1.0, 1e-300]])
     np.testing.assert_array_equal(
         uavplan.OccupancyGrid(arr).to_numpy(), [[False, False, True], [True, True, True]]
     )
+    with pytest.raises(ValueError, match="^grid: 1 NaN"):
+        uavplan.OccupancyGrid(np.where(arr == np.inf, np.nan, arr))
     arr = np.array([[0, 1, 255]], dtype=np.uint8).T
     np.testing.assert_array_equal(uavplan.OccupancyGrid(arr).to_numpy(), [[False], [True], [True]])
 

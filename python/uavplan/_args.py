@@ -47,12 +47,20 @@ def frozen(array: np.ndarray) -> np.ndarray:
     return array
 
 
-def occupancy(grid: Any, ndim: Optional[int] = None, who: str = "this planner"):
-    """``grid`` as an :class:`uavplan.OccupancyGrid` (arrays converted once; nonzero = blocked),
-    optionally required to have ``ndim`` dimensions: ``who`` names the planner in the error."""
+def occupancy(
+    grid: Any,
+    ndim: Optional[int] = None,
+    who: str = "this planner",
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+):
+    """``grid`` as an :class:`uavplan.OccupancyGrid` (arrays converted once: nonzero = blocked, or
+    ``>= threshold``; ``unknown`` decides negatives and NaN), optionally required to have ``ndim``
+    dimensions: ``who`` names the planner in the error. An OccupancyGrid with ``threshold`` or
+    ``unknown`` is a ValueError (its cells are already decided)."""
     from ._core import OccupancyGrid
 
-    occupancy = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(grid)
+    occupancy = OccupancyGrid(grid, threshold=threshold, unknown=unknown)
     if ndim is not None and occupancy.ndim != ndim:
         axes = "[x, y]" if ndim == 2 else "[x, y, z]"
         raise ValueError(f"grid: {who} plans on {ndim}D grids {axes}, got a grid of shape {occupancy.shape}")

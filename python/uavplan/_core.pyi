@@ -33,9 +33,12 @@ _ArrayLike: TypeAlias = Any
 
 @final
 class OccupancyGrid:
-    """A 2D or 3D occupancy grid indexed [x, y] / [x, y, z]; nonzero = blocked."""
+    """A 2D or 3D occupancy grid indexed [x, y] / [x, y, z]; nonzero = blocked, or >= threshold;
+    ``unknown`` ("blocked"/"free") decides negatives and NaN (NaN refused without it)."""
 
-    def __new__(cls, array: _ArrayLike) -> OccupancyGrid: ...
+    def __new__(
+        cls, array: _ArrayLike, *, threshold: Optional[float] = None, unknown: Optional[str] = None
+    ) -> OccupancyGrid: ...
     @property
     def shape(self) -> tuple[int, ...]: ...
     @property

@@ -14,12 +14,12 @@ inflated grid (plan on it), otherwise its colliding segments are kept as they ar
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
 from . import _core
-from ._args import flag, integer, real
+from ._args import flag, integer, occupancy, real
 from ._args import points as as_points
 
 __all__ = ["SmoothResult", "bspline", "prune_floyd"]
@@ -60,11 +60,13 @@ def prune_floyd(
     *,
     corner_cutting: bool = False,
     clearance: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> np.ndarray:
     """Remove redundant waypoints from ``path`` (paper: improved Floyd algorithm).
 
     ``grid`` is an :class:`OccupancyGrid` or an array indexed ``[x, y]`` / ``[x, y, z]``
-    (nonzero = blocked); ``path`` is an ``(N, d)`` array of points in cell units, such as
+    (nonzero = blocked; ``threshold`` and ``unknown`` as for :func:`uavplan.astar`); ``path`` is an ``(N, d)`` array of points in cell units, such as
     ``astar(...).path``. Straight runs are merged, then each waypoint is connected to the farthest
     later one in line of sight; this is done from the start and from the goal and the shorter
     result (tie: fewer waypoints) is returned as a new ``(M, d)`` float64 array.
@@ -75,7 +77,7 @@ def prune_floyd(
     during the work.
     """
     return _core.prune_floyd(
-        grid,
+        occupancy(grid, None, "prune_floyd", threshold, unknown),
         as_points("path", path),
         corner_cutting=flag("corner_cutting", corner_cutting),
         clearance=real("clearance", clearance),
@@ -90,6 +92,8 @@ def bspline(
     corner_cutting: bool = False,
     clearance: float = 0.0,
     max_repairs: int = 50,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> SmoothResult:
     """Smooth ``waypoints`` into a uniform cubic B-spline whose samples never collide.
 
@@ -113,10 +117,11 @@ def bspline(
     times. If it still collides, the waypoint polyline itself is returned with
     ``fallback=True``; with a collision-free polyline and enough repairs this does not happen.
     One waypoint gives that point; two give the straight segment. Works in 2D and 3D; the
-    interpreter is released during the work.
+    interpreter is released during the work. ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar`.
     """
     raw = _core.bspline(
-        grid,
+        occupancy(grid, None, "bspline", threshold, unknown),
         as_points("waypoints", waypoints),
         samples_per_segment=_as_int("samples_per_segment", samples_per_segment),
         corner_cutting=flag("corner_cutting", corner_cutting),

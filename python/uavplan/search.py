@@ -5,6 +5,7 @@ from collections.abc import Sequence
 from typing import Any, Optional
 
 from . import _core
+from ._args import occupancy
 from .result import PlanResult
 
 __all__ = ["HEURISTICS", "astar", "astar_many", "line_of_sight"]
@@ -27,11 +28,14 @@ def astar(
     weight: float = 1.0,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> PlanResult:
     """Shortest path from ``start`` to ``goal`` on a 2D (8-connected) or 3D (26-connected) grid.
 
     ``grid`` is an :class:`OccupancyGrid` or an array indexed ``[x, y]`` / ``[x, y, z]``,
-    nonzero = blocked. Steps cost 1, sqrt 2, sqrt 3. Without ``corner_cutting`` a diagonal step
+    nonzero = blocked; for an array, ``threshold`` and ``unknown`` are as in
+    :class:`OccupancyGrid` (values >= threshold blocked; what negatives and NaN mean). Steps cost 1, sqrt 2, sqrt 3. Without ``corner_cutting`` a diagonal step
     needs every cell of its bounding box free (the MovingAI rule). ``weight > 1`` gives weighted
     A* (cost at most ``weight`` times the optimum). ``heuristic``: "octile" (default),
     "euclidean", "chebyshev" and "zero" (Dijkstra) never overestimate, so with ``weight=1`` the
@@ -42,7 +46,7 @@ def astar(
     """
     _check_weight(weight)
     raw = _core.search(
-        grid,
+        occupancy(grid, None, "astar", threshold, unknown),
         start,
         goal,
         heuristic=heuristic,
@@ -62,12 +66,14 @@ def astar_many(
     weight: float = 1.0,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> list[PlanResult]:
     """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
     interpreter released. Options as for :func:`astar`."""
     _check_weight(weight)
     raws = _core.search_many(
-        grid,
+        occupancy(grid, None, "astar_many", threshold, unknown),
         starts,
         goals,
         heuristic=heuristic,
@@ -78,9 +84,18 @@ def astar_many(
     return [PlanResult._from_core(r) for r in raws]
 
 
-def line_of_sight(grid: Any, a: Sequence[float], b: Sequence[float], *, corner_cutting: bool = False) -> bool:
+def line_of_sight(
+    grid: Any,
+    a: Sequence[float],
+    b: Sequence[float],
+    *,
+    corner_cutting: bool = False,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> bool:
     """Whether the straight segment from ``a`` to ``b`` (cell units, may be fractional) touches
     no blocked cell. Cell ``c`` is the unit square (cube) centred on ``c``; without
     ``corner_cutting`` touching a blocked cell's edge or corner counts as a collision, with it
-    only entering its interior does. Points must lie within the grid's extent ``[-0.5, n - 0.5]``."""
-    return _core.line_of_sight(grid, a, b, corner_cutting)
+    only entering its interior does. Points must lie within the grid's extent ``[-0.5, n - 0.5]``.
+    ``threshold`` and ``unknown`` as for :func:`astar`."""
+    return _core.line_of_sight(occupancy(grid, None, "line_of_sight", threshold, unknown), a, b, corner_cutting)

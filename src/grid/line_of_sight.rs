@@ -5,6 +5,7 @@
 //! collides with a blocked cell when it meets the closed square, so grazing an edge or corner
 //! counts; with corner cutting only entering the open interior counts. A grid path is valid under
 //! the MovingAI rule exactly when each of its steps passes the closed test.
+use super::occupancy::out_of_bounds;
 use super::OccupancyGrid;
 use crate::error::Result;
 use crate::invalid;
@@ -32,22 +33,21 @@ pub fn check_point(grid: &OccupancyGrid, what: &str, p: &[f64]) -> Result<[f64; 
             p.len()
         ));
     }
-    let dims = grid.dims();
-    let mut q = [0.0; 3];
-    for (k, &v) in p.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(invalid!(
-                "{what}: coordinates must be finite numbers, got {p:?}"
-            ));
-        }
-        if v < -0.5 || v > dims[k] as f64 - 0.5 {
-            return Err(crate::CoreError::OutOfBounds(format!(
-                "{what}: {p:?} is outside the grid's extent (axis {k} accepts -0.5 to {})",
-                dims[k] as f64 - 0.5
-            )));
-        }
-        q[k] = v;
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(invalid!(
+            "{what}: coordinates must be finite numbers, got {p:?}"
+        ));
     }
+    let shape = grid.shape();
+    let ranges: Vec<(f64, f64)> = shape.iter().map(|&n| (-0.5, n as f64 - 0.5)).collect();
+    if p.iter()
+        .zip(&ranges)
+        .any(|(&v, &(lo, hi))| v < lo || v > hi)
+    {
+        return Err(out_of_bounds(what, p, &ranges, shape));
+    }
+    let mut q = [0.0; 3];
+    q[..p.len()].copy_from_slice(p);
     Ok(q)
 }
 

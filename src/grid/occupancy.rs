@@ -213,10 +213,8 @@ impl OccupancyGrid {
         let mut full = [0i64; 3];
         full[..p.len()].copy_from_slice(p);
         let q = self.checked(full).ok_or_else(|| {
-            CoreError::OutOfBounds(format!(
-                "{what}: {p:?} is outside the grid of shape {:?} (each coordinate must be in 0..n)",
-                self.shape()
-            ))
+            let ranges: Vec<(i64, i64)> = self.shape().iter().map(|&n| (0, n as i64 - 1)).collect();
+            out_of_bounds(what, p, &ranges, self.shape())
         })?;
         if self.cells[self.index(q)] != 0 {
             return Err(invalid!(
@@ -225,6 +223,41 @@ impl OccupancyGrid {
         }
         Ok(q)
     }
+}
+
+/// The error for `p` (named `what`) outside the inclusive `ranges`: the first offending axis with
+/// its range, and in 2D, when `(y, x)` would fit, that grids are indexed [x, y] (image-order
+/// arrays, rows = y, need `.T`). Every coordinate bounds error of the core comes from here.
+pub(crate) fn out_of_bounds<T: Copy + PartialOrd + std::fmt::Display>(
+    what: &str,
+    p: &[T],
+    ranges: &[(T, T)],
+    shape: &[usize],
+) -> CoreError {
+    let fits = |k: usize, v: T| ranges[k].0 <= v && v <= ranges[k].1;
+    let k = (0..p.len()).find(|&k| !fits(k, p[k])).unwrap_or(0);
+    let mut msg = format!(
+        "{what}: {} must be in {}..{}, got {} ({} is outside the grid of shape {})",
+        ["x", "y", "z"][k],
+        ranges[k].0,
+        ranges[k].1,
+        p[k],
+        tuple(p),
+        tuple(shape)
+    );
+    if p.len() == 2 && fits(0, p[1]) && fits(1, p[0]) {
+        msg.push_str(
+            "; grids are indexed [x, y] and the swapped pair would fit: \
+             an image-order array (rows = y) needs .T",
+        );
+    }
+    CoreError::OutOfBounds(msg)
+}
+
+/// `(a, b, c)`, as Python shows a point or shape.
+fn tuple<T: std::fmt::Display>(items: &[T]) -> String {
+    let inner: Vec<String> = items.iter().map(|v| v.to_string()).collect();
+    format!("({})", inner.join(", "))
 }
 
 #[cfg(test)]
@@ -260,6 +293,17 @@ mod tests {
             matches!(g.free_cell("goal", &[0, 1]), Err(CoreError::InvalidArgument(m)) if m.contains("blocked"))
         );
         assert!(g.free_cell("goal", &[0, 0, 0]).is_err());
+        let wide = OccupancyGrid::from_blocked(&[3, 2], [false; 6]).unwrap();
+        let msg = |p: &[i64]| match wide.free_cell("goal", p) {
+            Err(CoreError::OutOfBounds(m)) => m,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            msg(&[0, 3]),
+            "goal: y must be in 0..1, got 3 ((0, 3) is outside the grid of shape (3, 2))"
+        );
+        assert!(!msg(&[0, 3]).contains(".T"));
+        assert!(msg(&[0, 2]).contains(".T"), "{}", msg(&[0, 2]));
         assert_eq!(g.free_cell("goal", &[1, 1]).unwrap(), [1, 1, 0]);
     }
 }

@@ -10,7 +10,8 @@ pub fn cell(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
     let items = sequence(what, obj)?;
     items
         .iter()
-        .map(|v| {
+        .enumerate()
+        .map(|(k, v)| {
             if v.is_instance_of::<PyBool>()
                 || v.is_instance_of::<PyFloat>()
                 || v.getattr("__index__").is_err()
@@ -24,7 +25,8 @@ pub fn cell(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
             let i = v.call_method0("__index__")?;
             i.extract::<i64>().map_err(|_| {
                 PyIndexError::new_err(format!(
-                    "{what}: coordinate {} is outside any grid",
+                    "{what}: {} = {} is outside any grid (cells are indexed 0..n-1 on each axis)",
+                    ["x", "y", "z"].get(k).unwrap_or(&"coordinate"),
                     repr(&i)
                 ))
             })

@@ -9,8 +9,10 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use std::sync::Arc;
 
-/// A 2D or 3D occupancy grid, indexed [x, y] / [x, y, z], nonzero = blocked, taken once from an
-/// array (bool/uint8 in one pass, other dtypes converted). Planners accept it
+/// A 2D or 3D occupancy grid, indexed [x, y] / [x, y, z], taken once from a bool, integer or
+/// float array in one pass: nonzero = blocked, or with `threshold` values >= threshold;
+/// `unknown` ("blocked" or "free") decides negative values and NaN (NaN is refused without it,
+/// negatives are then ordinary values). Planners accept it
 /// wherever they accept an array, and repeated queries on it reuse the search memory kept with
 /// it. `shape`, `ndim`, `blocked_count`, `to_numpy()` and `inflate(radius)` (obstacles grown by `radius` cells,
 /// exact Euclidean distance transform) answer questions about it.
@@ -28,28 +30,29 @@ impl PyOccupancyGrid {
         }
     }
 
-    /// An OccupancyGrid as is, or a new one from an array-like.
+    /// An OccupancyGrid as is, or a new one from an array-like (nonzero = blocked, NaN refused).
     pub fn coerce(obj: &Bound<'_, PyAny>) -> PyResult<Py<PyOccupancyGrid>> {
         if let Ok(g) = obj.cast::<PyOccupancyGrid>() {
             return Ok(g.clone().unbind());
         }
-        Py::new(obj.py(), Self::from_array(obj)?)
+        Py::new(obj.py(), Self::from_array(obj, &Reading::default())?)
     }
 
-    fn from_array(obj: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn from_array(obj: &Bound<'_, PyAny>, reading: &Reading) -> PyResult<Self> {
         let py = obj.py();
         let np = py.import("numpy")?;
         let arr = np.call_method1("asarray", (obj,)).map_err(|_| {
             PyTypeError::new_err(format!(
-                "grid: expected a 2D or 3D NumPy array (bool or numeric), got {}",
+                "grid: expected a 2D or 3D NumPy array (bool, integer or float), got {}",
                 type_name(obj)
             ))
         })?;
         let dtype = arr.getattr("dtype")?;
         let kind: String = dtype.getattr("kind")?.extract()?;
-        if !"biufc".contains(kind.as_str()) || kind.is_empty() {
+        if kind.is_empty() || !"biuf".contains(kind.as_str()) {
             return Err(PyTypeError::new_err(format!(
-                "grid: dtype {} is not numeric; pass a bool array or numbers (nonzero = blocked)",
+                "grid: dtype {} is not a real number type; pass a bool, integer or float array \
+                 (nonzero = blocked, or >= threshold)",
                 dtype.str()?
             )));
         }
@@ -59,43 +62,192 @@ impl PyOccupancyGrid {
                 "grid: must be 2D [x, y] or 3D [x, y, z], got an array with {ndim} dimensions"
             )));
         }
-        let arr = if kind == "b" || dtype.getattr("name")?.extract::<String>()? == "uint8" {
+        let arr = if dtype.getattr("isnative")?.extract()? {
             arr
         } else {
-            arr.call_method1("__ne__", (0,))?
+            arr.call_method1("astype", (dtype.call_method1("newbyteorder", ("=",))?,))?
         };
-        let grid = if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, bool>>() {
-            build(a.shape(), &a.as_array().map(|&v| v))
-        } else {
-            let a = arr.extract::<PyReadonlyArrayDyn<'_, u8>>()?;
-            build(a.shape(), &a.as_array().map(|&v| v != 0))
-        }?;
-        Ok(Self::wrap(grid))
+        Ok(Self::wrap(blocked_cells(&arr, reading)?))
     }
 }
 
-fn build(shape: &[usize], flags: &numpy::ndarray::ArrayD<bool>) -> PyResult<OccupancyGrid> {
-    if shape.len() != 2 && shape.len() != 3 {
+/// How array values become blocked cells: `>= threshold`, or nonzero without one; `unknown`
+/// (Some(true) = blocked) decides negative values (ROS -1) and NaN. NaN without it is an error.
+#[derive(Clone, Copy, Default)]
+struct Reading {
+    threshold: Option<f64>,
+    /// The threshold for integer values: ceil(threshold), saturated, so comparisons are exact.
+    integer_bound: Option<i128>,
+    unknown: Option<bool>,
+}
+
+impl Reading {
+    /// The `threshold=` and `unknown=` keywords; errors name them and what is accepted.
+    fn new(
+        threshold: Option<&Bound<'_, PyAny>>,
+        unknown: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let threshold = threshold.map(|t| real("threshold", t)).transpose()?;
+        if threshold.is_some_and(f64::is_nan) {
+            return Err(PyValueError::new_err(
+                "threshold: expected a real number (cells >= threshold are blocked), got nan",
+            ));
+        }
+        let unknown = match unknown {
+            None => None,
+            Some(u) => {
+                let accepted =
+                    "expected \"blocked\", \"free\" or None (what negative values and NaN mean)";
+                let name: String = u.extract().map_err(|_| {
+                    PyTypeError::new_err(format!("unknown: {accepted}, got {}", type_name(u)))
+                })?;
+                match name.as_str() {
+                    "blocked" => Some(true),
+                    "free" => Some(false),
+                    _ => {
+                        return Err(PyValueError::new_err(format!(
+                            "unknown: {accepted}, got {name:?}"
+                        )))
+                    }
+                }
+            }
+        };
+        Ok(Self {
+            threshold,
+            integer_bound: threshold.map(|t| t.ceil() as i128),
+            unknown,
+        })
+    }
+}
+
+/// A NumPy element type read straight from the array's memory.
+trait Value: numpy::Element + Copy {
+    /// Whether the cell is blocked; None for a NaN that `unknown` does not decide.
+    fn blocked(self, r: &Reading) -> Option<bool>;
+}
+
+macro_rules! integer_value {
+    ($($t:ty),*) => {$(
+        impl Value for $t {
+            #[inline]
+            fn blocked(self, r: &Reading) -> Option<bool> {
+                let v = self as i128;
+                match (r.unknown, r.integer_bound) {
+                    (Some(u), _) if v < 0 => Some(u),
+                    (_, Some(b)) => Some(v >= b),
+                    (_, None) => Some(v != 0),
+                }
+            }
+        }
+    )*};
+}
+integer_value!(bool, u8, i8, i16, i32, i64, u16, u32, u64);
+
+macro_rules! float_value {
+    ($($t:ty),*) => {$(
+        impl Value for $t {
+            #[inline]
+            fn blocked(self, r: &Reading) -> Option<bool> {
+                // Compared in the array's own precision, as NumPy's `a >= threshold` does.
+                match (r.unknown, r.threshold) {
+                    (u, _) if self.is_nan() => u,
+                    (Some(u), _) if self < 0.0 => Some(u),
+                    (_, Some(t)) => Some(self >= t as $t),
+                    (_, None) => Some(self != 0.0),
+                }
+            }
+        }
+    )*};
+}
+float_value!(f32, f64);
+
+/// The grid of a native-byte-order bool/integer/float array, in one pass over its memory (bool
+/// and uint8 without a threshold copy their flags; float16 and long double go through float64).
+fn blocked_cells(arr: &Bound<'_, PyAny>, r: &Reading) -> PyResult<OccupancyGrid> {
+    if r.threshold.is_none() {
+        if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, bool>>() {
+            return Ok(OccupancyGrid::from_blocked(
+                a.shape(),
+                a.as_array().iter().copied(),
+            )?);
+        }
+        if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, u8>>() {
+            return Ok(OccupancyGrid::from_blocked(
+                a.shape(),
+                a.as_array().iter().map(|&v| v != 0),
+            )?);
+        }
+    }
+    macro_rules! read_as {
+        ($($t:ty),*) => {$(
+            if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, $t>>() {
+                return read(&a, r);
+            }
+        )*};
+    }
+    read_as!(bool, u8, i8, i16, i32, i64, u16, u32, u64, f32, f64);
+    let wide = arr.call_method1("astype", ("float64",))?;
+    read(&wide.extract::<PyReadonlyArrayDyn<'_, f64>>()?, r)
+}
+
+fn read<T: Value>(a: &PyReadonlyArrayDyn<'_, T>, r: &Reading) -> PyResult<OccupancyGrid> {
+    let view = a.as_array();
+    let (mut nan_count, mut first_nan) = (0usize, 0usize);
+    let flags = view.iter().enumerate().map(|(i, &v)| {
+        v.blocked(r).unwrap_or_else(|| {
+            if nan_count == 0 {
+                first_nan = i;
+            }
+            nan_count += 1;
+            true
+        })
+    });
+    let grid = OccupancyGrid::from_blocked(view.shape(), flags)?;
+    if nan_count > 0 {
+        let mut at = Vec::with_capacity(view.ndim());
+        let mut rest = first_nan;
+        for &n in view.shape().iter().rev() {
+            at.push(rest % n);
+            rest /= n;
+        }
+        at.reverse();
         return Err(PyValueError::new_err(format!(
-            "grid: must be 2D [x, y] or 3D [x, y, z], got an array with {} dimensions (shape {shape:?})",
-            shape.len()
+            "grid: {nan_count} NaN cell(s), the first at {at:?}; say what NaN means with \
+             unknown=\"blocked\" or unknown=\"free\" (which also decides negative values)"
         )));
     }
-    Ok(OccupancyGrid::from_blocked(shape, flags.iter().copied())?)
+    Ok(grid)
 }
 
 #[pymethods]
 impl PyOccupancyGrid {
     #[new]
-    fn new(array: &Bound<'_, PyAny>) -> PyResult<Self> {
+    #[pyo3(signature = (array, *, threshold=None, unknown=None))]
+    fn new(
+        array: &Bound<'_, PyAny>,
+        threshold: Option<&Bound<'_, PyAny>>,
+        unknown: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let reading = Reading::new(threshold, unknown)?;
         if let Ok(g) = array.cast::<PyOccupancyGrid>() {
+            if threshold.is_some() || unknown.is_some() {
+                let given = if threshold.is_some() {
+                    "threshold"
+                } else {
+                    "unknown"
+                };
+                return Err(PyValueError::new_err(format!(
+                    "{given}: the grid is already an OccupancyGrid, its cells already taken; \
+                     threshold and unknown apply to arrays (pass the array instead)"
+                )));
+            }
             let g = g.get();
             return Ok(Self {
                 grid: g.grid.clone(),
                 pool: g.pool.clone(),
             });
         }
-        Self::from_array(array)
+        Self::from_array(array, &reading)
     }
 
     /// Shape of the grid, `(nx, ny)` or `(nx, ny, nz)`.

@@ -295,9 +295,18 @@ def segment_clearances(grid: Any, path: Any, cap: float = math.inf) -> np.ndarra
     return _core.segment_clearances(_grid(grid), np.ascontiguousarray(arr), float(cap))
 
 
-def global_plan(grid: Any, start: Sequence[int], goal: Sequence[int], config: FusionConfig = FusionConfig()) -> GlobalPlan:
-    """Steps 2 and 3 alone: the global search and the optimised polyline."""
-    raw_plan, _ = _core.fusion_run(_grid(grid), start, goal, [], _config(config))
+def global_plan(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    config: FusionConfig = FusionConfig(),
+    *,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> GlobalPlan:
+    """Steps 2 and 3 alone: the global search and the optimised polyline. ``threshold`` and
+    ``unknown`` as for :func:`uavplan.astar`."""
+    raw_plan, _ = _core.fusion_run(_grid(grid, threshold, unknown), start, goal, [], _config(config))
     return _plan(raw_plan)
 
 
@@ -309,15 +318,18 @@ def run_fusion(
     *,
     seed: Optional[int] = None,
     config: FusionConfig = FusionConfig(),
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> FusionResult:
     """Table 4 end to end on a 2D grid: plan, optimise, fly among ``obstacles``.
 
     ``obstacles`` is a sequence of :class:`MovingObstacle`, or a count: that many obstacles drawn
     by :func:`random_obstacles` from ``seed`` (default 0) across the optimised path. The same
     arguments always give the same trajectory. The interpreter is released during the run.
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`.
     """
     config = _config(config)
-    occupancy = _grid(grid)
+    occupancy = _grid(grid, threshold, unknown)
     if isinstance(obstacles, numbers.Integral) and not isinstance(obstacles, bool):
         seed = 0 if seed is None else seed
         plan = global_plan(occupancy, start, goal, config)
@@ -333,16 +345,20 @@ def run_fusion_many(
     *,
     config: FusionConfig = FusionConfig(),
     seeds: Optional[Sequence[Optional[int]]] = None,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> list[FusionResult]:
     """Many flights on one map: the global plan once, then one simulation per scenario (a
     sequence of :class:`MovingObstacle`), in parallel on all cores with the interpreter
-    released. ``seeds`` (one per scenario, optional) are recorded in the results."""
+    released. ``seeds`` (one per scenario, optional) are recorded in the results. ``threshold``
+    and ``unknown`` as for :func:`uavplan.astar`."""
     config = _config(config)
     scenarios = [tuple(_obstacle(f"scenarios[{i}][{j}]", o) for j, o in enumerate(s)) for i, s in enumerate(scenarios)]
     seeds = [None] * len(scenarios) if seeds is None else list(seeds)
     if len(seeds) != len(scenarios):
         raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seeds)}")
-    raw_plan, outcomes = _core.fusion_run(_grid(grid), start, goal, [[o._spec() for o in s] for s in scenarios], config)
+    occupancy = _grid(grid, threshold, unknown)
+    raw_plan, outcomes = _core.fusion_run(occupancy, start, goal, [[o._spec() for o in s] for s in scenarios], config)
     plan = _plan(raw_plan)
     return [_result(raw, plan, s, config, seed) for raw, s, seed in zip(outcomes, scenarios, seeds)]
 
@@ -510,8 +526,8 @@ def _config(config: Any) -> FusionConfig:
     return config
 
 
-def _grid(grid: Any) -> OccupancyGrid:
-    return occupancy(grid, 2, "method 2 (the fusion)")
+def _grid(grid: Any, threshold: Optional[float] = None, unknown: Optional[str] = None) -> OccupancyGrid:
+    return occupancy(grid, 2, "method 2 (the fusion)", threshold, unknown)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

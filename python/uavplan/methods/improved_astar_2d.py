@@ -111,11 +111,14 @@ def traditional_2d(
     *,
     heuristic: str = "euclidean",
     corner_cutting: bool = False,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> MethodResult:
     """The paper's baseline: plain A* (f = g + h), all eight neighbours, no post-processing.
     Its metrics are those of the raw grid path, as in the paper's "Traditional" rows (turning
-    angles are multiples of 45 degrees)."""
-    occupancy = _occupancy(grid)
+    angles are multiples of 45 degrees). ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar`."""
+    occupancy = _occupancy(grid, threshold, unknown)
     search = astar(occupancy, start, goal, heuristic=heuristic, corner_cutting=corner_cutting)
     return _assemble("traditional", search, None, None, 0.0, 0.0)
 
@@ -135,6 +138,8 @@ def improved_2d(
     samples_per_segment: int = 20,
     clearance: float = 0.0,
     corner_cutting: bool = False,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> MethodResult:
     """Method 1: A* with f = g + w(n)(1 - ln P) h (paper eq. for f(n); ``obstacle_factor`` and
     ``dynamic_weight`` switch the two factors), the five directions of Table 1
@@ -143,11 +148,12 @@ def improved_2d(
     pruning (``prune``) and a cubic B-spline (``smooth``; of the pruned waypoints, or of the raw
     path when not pruned). ``clearance`` and ``corner_cutting`` are passed to the
     post-processing stages (the search takes ``corner_cutting`` too); ``samples_per_segment`` to
-    the B-spline. The defaults are the paper's method in full, with Euclidean h.
+    the B-spline. The defaults are the paper's method in full, with Euclidean h. ``threshold``
+    and ``unknown`` as for :func:`uavplan.astar`.
     """
     if strict and not five_direction:
         raise ValueError("strict: only applies to the five-direction search; pass five_direction=True")
-    occupancy = _occupancy(grid)
+    occupancy = _occupancy(grid, threshold, unknown)
     raw = _core.search(
         occupancy,
         start,
@@ -220,10 +226,10 @@ def _probe(grid: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> P
     return PlanResult._from_core(raw)
 
 
-def _occupancy(grid: Any) -> OccupancyGrid:
+def _occupancy(grid: Any, threshold: Optional[float], unknown: Optional[str]) -> OccupancyGrid:
     """The grid as an :class:`OccupancyGrid`, converted once for the search and both
     post-processing stages."""
-    return occupancy(grid, 2, "method 1")
+    return occupancy(grid, 2, "method 1", threshold, unknown)
 
 
 def _assemble(

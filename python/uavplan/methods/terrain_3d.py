@@ -65,8 +65,8 @@ DEFAULT_BETA = 1_000_000
 _SEED_LIMIT = 2**64
 
 
-def _grid(grid: Any) -> OccupancyGrid:
-    return occupancy(grid)
+def _grid(grid: Any, threshold: float | None, unknown: str | None) -> OccupancyGrid:
+    return occupancy(grid, None, "this planner", threshold, unknown)
 
 
 def _rate(accepted: int, examined: int) -> float:
@@ -86,12 +86,15 @@ def astar_adaptive(
     beta: int = DEFAULT_BETA,
     heuristic: str = "euclidean",
     corner_cutting: bool = False,
+    threshold: float | None = None,
+    unknown: str | None = None,
 ) -> PlanResult:
     """The paper's improved 3D A*: f = g + w h with w = w_max - (w_max - w_min) alpha / beta,
     alpha the expansions so far; ``beta`` is also the search budget (status
-    ``"budget_exhausted"`` when reached). Euclidean h and 26-connectivity as in the paper."""
+    ``"budget_exhausted"`` when reached). Euclidean h and 26-connectivity as in the paper.
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     raw = _core.search(
-        grid,
+        _grid(grid, threshold, unknown),
         start,
         goal,
         heuristic=heuristic,
@@ -159,6 +162,8 @@ def rrt(
     seed: int = 0,
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
+    threshold: float | None = None,
+    unknown: str | None = None,
 ) -> TreeResult:
     """RRT (``variant="rrt"``, LaValle 1998: stops at the first connection) or RRT*
     (``"rrt_star"``, Karaman & Frazzoli 2011: choose-parent and rewiring within
@@ -169,9 +174,10 @@ def rrt(
     500^3 maps). ``seed`` (0 to 2^64 - 1) fixes the run; it is recorded in the result. The run
     stops at ``max_samples``, so a seed gives the same result on every machine; a
     ``time_limit_s`` (seconds) adds a wall-clock stop, which makes results depend on the
-    machine; ``stopped_by`` in the result says which one ended the run.
+    machine; ``stopped_by`` in the result says which one ended the run. ``threshold`` and
+    ``unknown`` as for :func:`uavplan.astar`.
     """
-    g = _grid(grid)
+    g = _grid(grid, threshold, unknown)
     if step is None:
         step = 0.04 * max(g.shape)
     raw = _core.rrt(
@@ -261,6 +267,8 @@ def aco(
     time_limit_s: float | None = None,
     seed: int = 0,
     corner_cutting: bool = False,
+    threshold: float | None = None,
+    unknown: str | None = None,
 ) -> ColonyResult:
     """Ant System (Dorigo et al. 1996) on the 8/26-connected grid graph: move probability
     proportional to tau^alpha eta^beta over the legal, unvisited neighbours; evaporation ``rho``;
@@ -271,9 +279,10 @@ def aco(
     Chebyshev distance + 100). Ants of one iteration walk in parallel, each with its own stream
     of ``seed``, so results do not depend on the thread count. The run stops after
     ``iterations``, so a seed gives the same result on every machine; a ``time_limit_s``
-    (seconds) adds a wall-clock stop (``stopped_by`` says which one ended the run)."""
+    (seconds) adds a wall-clock stop (``stopped_by`` says which one ended the run).
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     raw = _core.aco(
-        grid,
+        _grid(grid, threshold, unknown),
         start,
         goal,
         ants=integer("ants", ants, 1, 2**32),
@@ -351,6 +360,8 @@ def bezier(
     spacing: float = 0.5,
     corner_cutting: bool = False,
     max_rounds: int = 30,
+    threshold: float | None = None,
+    unknown: str | None = None,
 ) -> BezierResult:
     """Piecewise Bezier curve (paper: p(u) = sum_i p_i B_{i,n}(u), Bernstein polynomials) through
     every waypoint, C1 at every joint, collision-checked on ``grid``.
@@ -361,9 +372,10 @@ def bezier(
     polygon; consecutive samples are checked with :func:`uavplan.line_of_sight`. A colliding
     piece has its joints' tensions halved twice, then its chord's midpoint inserted as a joint,
     and the curve is refitted, up to ``max_rounds`` (at most 1000) times; after that the waypoint polyline is
-    returned with ``outcome="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12)."""
+    returned with ``outcome="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12).
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     raw = _core.bezier(
-        grid,
+        _grid(grid, threshold, unknown),
         as_points("waypoints", waypoints),
         degree=integer("degree", degree, 0),
         spacing=real("spacing", spacing),
@@ -411,7 +423,8 @@ def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options:
     planner = {"astar": astar_adaptive, "rrt": rrt, "aco": aco}.get(method)
     if planner is None:
         raise ValueError(f"method: unknown planner {method!r}; accepted: {', '.join(METHODS)}")
-    names = [p for p in inspect.signature(planner).parameters if p not in ("grid", "start", "goal", "seed")]
+    taken = ("grid", "start", "goal", "seed", "threshold", "unknown")
+    names = [p for p in inspect.signature(planner).parameters if p not in taken]
     unknown = sorted(set(options) - set(names))
     if unknown:
         raise TypeError(
@@ -448,13 +461,16 @@ def plan_3d(
     smooth: bool = True,
     degree: int = 3,
     spacing: float = 0.5,
+    threshold: float | None = None,
+    unknown: str | None = None,
     **options: Any,
 ) -> Plan3D:
     """Plans ``start -> goal`` with ``method`` ("astar": :func:`astar_adaptive`, "rrt":
     :func:`rrt`, "aco": :func:`aco`; ``options`` go to that planner), then prunes the path with
     ``prune_floyd`` and smooths it with :func:`bezier` (``degree``, ``spacing``). ``seed`` is
-    passed to RRT and ACO. Works on 2D and 3D grids."""
-    g = _grid(grid)
+    passed to RRT and ACO. Works on 2D and 3D grids. ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar` (the grid is converted once for every stage)."""
+    g = _grid(grid, threshold, unknown)
     prune, smooth = flag("prune", prune), flag("smooth", smooth)
     corner_cutting = bool(options.get("corner_cutting", False))
     result, raw, accepted, examined, work, memory, used_seed = _run_planner(g, start, goal, method, seed, options)
@@ -518,6 +534,8 @@ def mission_3d(
     smooth: bool = True,
     degree: int = 3,
     spacing: float = 0.5,
+    threshold: float | None = None,
+    unknown: str | None = None,
     **options: Any,
 ) -> MissionResult:
     """Flies ``waypoints[0] -> waypoints[1] -> ... -> waypoints[-1]`` (paper, Tables 10-11):
@@ -525,8 +543,9 @@ def mission_3d(
     each leg on its own so that every mission waypoint stays a joint, stitches the legs, and
     smooths the whole route with one :func:`bezier` curve, which interpolates its joints and so
     passes through every mission waypoint, with a continuous tangent there too. A leg that fails
-    makes the mission's status that leg's status and leaves ``path`` empty. Works in 2D too."""
-    g = _grid(grid)
+    makes the mission's status that leg's status and leaves ``path`` empty. Works in 2D too.
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
+    g = _grid(grid, threshold, unknown)
     seed = integer("seed", seed, 0, _SEED_LIMIT)
     points = [tuple(p) for p in waypoints]
     if len(points) < 2:
