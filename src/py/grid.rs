@@ -84,10 +84,10 @@ struct Reading {
 impl Reading {
     /// The `threshold=` and `unknown=` keywords; errors name them and what is accepted.
     fn new(
-        threshold: Option<&Bound<'_, PyAny>>,
+        threshold_arg: Option<&Bound<'_, PyAny>>,
         unknown: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let threshold = threshold.map(|t| real("threshold", t)).transpose()?;
+        let threshold = threshold_arg.map(|t| real("threshold", t)).transpose()?;
         if threshold.is_some_and(f64::is_nan) {
             return Err(PyValueError::new_err(
                 "threshold: expected a real number (cells >= threshold are blocked), got nan",
@@ -112,9 +112,11 @@ impl Reading {
                 }
             }
         };
+        // A Python int threshold is kept exact for integer grids (as a float it may round).
+        let exact = threshold_arg.and_then(|t| t.extract::<i128>().ok());
         Ok(Self {
             threshold,
-            integer_bound: threshold.map(|t| t.ceil() as i128),
+            integer_bound: exact.or(threshold.map(|t| t.ceil() as i128)),
             unknown,
         })
     }

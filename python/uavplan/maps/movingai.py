@@ -43,7 +43,9 @@ class Scenario:
 def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
     """Load a MovingAI map as a bool array, True = blocked.
 
-    A `.map` grid (header `type octile`) gives shape (width, height) indexed [x, y]; a `.3dmap`
+    A `.map` grid (header `type octile`) gives shape (width, height) indexed [x, y]: the file's
+    first grid row (just after `map`) is y = 0 and the character at column x of a row is cell
+    [x, y], as in the `.scen` coordinates (so the array is the file's text transposed); a `.3dmap`
     voxel list (header `voxel X Y Z`) gives shape (X, Y, Z) indexed [x, y, z]. The format is told
     by the header line.
     """
