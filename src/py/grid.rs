@@ -76,7 +76,8 @@ impl PyOccupancyGrid {
 #[derive(Clone, Copy, Default)]
 struct Reading {
     threshold: Option<f64>,
-    /// The threshold for integer values: ceil(threshold), saturated, so comparisons are exact.
+    /// The threshold for integer values (the Python int itself, or ceil(threshold) saturated),
+    /// so integer comparisons are exact.
     integer_bound: Option<i128>,
     unknown: Option<bool>,
 }
