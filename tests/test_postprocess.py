@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from uavplan import OccupancyGrid, astar, line_of_sight
+from uavplan import OccupancyGrid, astar, clearance, line_of_sight
 from uavplan.metrics import path_length
 from uavplan.postprocess import SmoothResult, bspline, prune_floyd
 
@@ -134,23 +134,22 @@ def test_coarse_sampling_is_checked_too(problem, samples):
 
 @SETTINGS
 @given(problems(2), st.sampled_from([0.5, 1.0, 1.5, 2.0]))
-def test_clearance_keeps_off_the_inflated_cells(problem, clearance):
-    grid, _, _, cc = problem
+def test_radius_keeps_the_exact_clearance(problem, radius):
+    grid, _, _, _ = problem
     g = OccupancyGrid(grid)
-    big = g.inflate(clearance)
-    free = np.argwhere(~big.to_numpy())
+    free = [tuple(map(int, c)) for c in np.argwhere(~g.to_numpy()) if clearance(g, [c]) >= radius]
     if len(free) < 2:
         return
-    start, goal = tuple(map(int, free[0])), tuple(map(int, free[-1]))
-    plan = astar(big, start, goal, corner_cutting=cc)
+    start, goal = free[0], free[-1]
+    plan = astar(g, start, goal, radius=radius)
     if not plan.found:
         return
-    pruned = prune_floyd(g, plan.path, corner_cutting=cc, clearance=clearance)
-    assert np.array_equal(pruned, prune_floyd(big, plan.path, corner_cutting=cc))
+    assert clearance(g, plan.path) >= radius - 1e-9
+    pruned = prune_floyd(g, plan.path, radius=radius)
     assert path_length(pruned) <= plan.length + 1e-9
-    assert segments_clear(big, pruned, cc)
-    s = bspline(g, pruned, corner_cutting=cc, clearance=clearance)
-    assert s.collision_free and segments_clear(big, s.points, cc)
+    assert clearance(g, pruned) >= radius - 1e-9
+    s = bspline(g, pruned, radius=radius)
+    assert s.collision_free and not s.fallback and clearance(g, s.points) >= radius - 1e-9
     assert np.array_equal(s.points[[0, -1]], pruned[[0, -1]])
 
 
@@ -217,17 +216,16 @@ def test_prune_a_straight_run_and_an_l():
     assert prune_floyd(grid, [(2.0, 0.0)]).tolist() == [[2.0, 0.0]]
 
 
-def test_prune_with_clearance_keeps_away_from_the_wall():
+def test_prune_with_radius_keeps_away_from_the_wall():
     grid = np.zeros((9, 9), bool)
     grid[4, :5] = True  # a wall from the bottom, its top end at (4, 4)
-    big = OccupancyGrid(grid).inflate(1.0)
-    tight = prune_floyd(grid, astar(grid, (0, 0), (8, 0)).path)
-    wide = prune_floyd(grid, astar(big, (0, 0), (8, 0)).path, clearance=1.0)
-    assert segments_clear(grid, tight, False) and not segments_clear(big, tight, False)
-    assert segments_clear(big, wide, False)
+    tight = prune_floyd(grid, astar(grid, (1, 1), (7, 1)).path)
+    wide = prune_floyd(grid, astar(grid, (1, 1), (7, 1), radius=1.0).path, radius=1.0)
+    assert segments_clear(grid, tight, False) and clearance(grid, tight) < 1.0
+    assert clearance(grid, wide) >= 1.0 - 1e-9
     assert path_length(wide) > path_length(tight)
-    s = bspline(grid, wide, clearance=1.0)
-    assert s.collision_free and segments_clear(big, s.points, False)
+    s = bspline(grid, wide, radius=1.0)
+    assert s.collision_free and clearance(grid, s.points) >= 1.0 - 1e-9
 
 
 def test_repair_fixes_a_cut_corner():
@@ -324,9 +322,10 @@ def test_accepts_occupancy_grids_arrays_and_lists():
         (lambda g: prune_floyd(g, [0, 1, 2]), ValueError, ["path", "shape"]),
         (lambda g: prune_floyd(g, [("a", "b")]), TypeError, ["path"]),
         (lambda g: prune_floyd(g, [(0, 0), (9, 1)]), IndexError, ["path[1]", "outside"]),
-        (lambda g: prune_floyd(g, [(0, 0)], clearance=-1.0), ValueError, ["clearance"]),
-        (lambda g: prune_floyd(g, [(0, 0)], clearance=float("inf")), ValueError, ["clearance"]),
-        (lambda g: prune_floyd(g, [(0, 0)], clearance="1"), TypeError, ["clearance"]),
+        (lambda g: prune_floyd(g, [(0, 0)], radius=-1.0), ValueError, ["radius"]),
+        (lambda g: prune_floyd(g, [(0, 0)], radius=float("inf")), ValueError, ["radius"]),
+        (lambda g: prune_floyd(g, [(0, 0)], radius=float("nan")), ValueError, ["radius"]),
+        (lambda g: prune_floyd(g, [(0, 0)], radius="1"), TypeError, ["radius"]),
         (lambda g: prune_floyd(g, [(0, 0)], corner_cutting=1), TypeError, ["corner_cutting"]),
         (lambda g: bspline(g, []), ValueError, ["waypoints"]),
         (lambda g: bspline(g, [(0, 0)], samples_per_segment=0), ValueError, ["samples_per_segment"]),
@@ -335,7 +334,7 @@ def test_accepts_occupancy_grids_arrays_and_lists():
         (lambda g: bspline(g, [(0, 0)], samples_per_segment=10**9), ValueError, ["samples_per_segment"]),
         (lambda g: bspline(g, [(0, 0)], max_repairs=-1), ValueError, ["max_repairs"]),
         (lambda g: bspline(g, [(0, 0), (-1, 0)]), IndexError, ["waypoints[1]"]),
-        (lambda g: bspline(g, [(0, 0)], clearance=-0.5), ValueError, ["clearance"]),
+        (lambda g: bspline(g, [(0, 0)], radius=-0.5), ValueError, ["radius"]),
     ],
 )
 def test_bad_input_names_the_argument(call, exc, words):

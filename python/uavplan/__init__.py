@@ -16,7 +16,7 @@ from ._core import OccupancyGrid
 from .maps import terrain
 from .methods import fusion
 from .result import PlanResult, Status
-from .search import HEURISTICS, astar, astar_many, line_of_sight
+from .search import HEURISTICS, astar, astar_many, clearance, line_of_sight
 
 _sys.modules[__name__ + ".fusion"] = fusion
 _sys.modules[__name__ + ".terrain"] = terrain
@@ -28,6 +28,7 @@ __all__ = [
     "Status",
     "astar",
     "astar_many",
+    "clearance",
     "experiments",
     "fusion",
     "line_of_sight",

@@ -70,6 +70,7 @@ def search(
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
     neighborhood: str = "full",
+    radius: float = 0.0,
 ) -> _RawResult: ...
 def search_many(
     grid: _ArrayLike,
@@ -87,13 +88,15 @@ def search_many(
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
     neighborhood: str = "full",
+    radius: float = 0.0,
 ) -> list[_RawResult]: ...
 def line_of_sight(grid: _ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
+def clearance(grid: _ArrayLike, path: npt.NDArray[np.float64]) -> float: ...
 def path_length(path: npt.NDArray[np.float64]) -> float: ...
 def turning_angle(path: npt.NDArray[np.float64]) -> float: ...
 def squared_distance_to_obstacles(grid: _ArrayLike) -> npt.NDArray[np.float32]: ...
 def prune_floyd(
-    grid: _ArrayLike, path: npt.NDArray[np.float64], corner_cutting: bool = False, clearance: float = 0.0
+    grid: _ArrayLike, path: npt.NDArray[np.float64], corner_cutting: bool = False, radius: float = 0.0
 ) -> npt.NDArray[np.float64]: ...
 
 # (points, control_points, collision_free, repairs, fallback, length, max_curvature,
@@ -103,7 +106,7 @@ def bspline(
     waypoints: npt.NDArray[np.float64],
     samples_per_segment: int = 20,
     corner_cutting: bool = False,
-    clearance: float = 0.0,
+    radius: float = 0.0,
     max_repairs: int = 50,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float, float]: ...
 

@@ -4,12 +4,11 @@ Both stages are path-to-path functions on an occupancy grid. Collisions follow
 :func:`uavplan.line_of_sight`: cell ``c`` is the unit square (cube) centred on ``c``; without
 ``corner_cutting`` touching a blocked cell counts, with it only entering its interior does.
 
-``clearance`` (cells) tests segments against the grid inflated by it
-(:meth:`OccupancyGrid.inflate`): every cell whose centre lies within ``clearance`` of a blocked
-cell's centre counts as blocked. It is a cell-level margin, not an exact Euclidean gap. The
-inflation is done once per call; for many calls on one map pass ``grid.inflate(r)`` and
-``clearance=0``, which gives the same result. The input should itself be collision-free on the
-inflated grid (plan on it), otherwise its colliding segments are kept as they are.
+``radius`` (cells) is a guarantee on the continuous result: with ``radius > 0`` a segment is
+accepted only if its exact Euclidean distance to every blocked cell's square (cube) and to the
+grid's outside is >= ``radius`` (:func:`uavplan.clearance`; up to 1e-9 cells of rounding), and
+``corner_cutting`` is moot. The input should itself keep the radius (plan it with
+``astar(..., radius=r)``), otherwise its failing segments are kept as they are.
 """
 from __future__ import annotations
 
@@ -34,8 +33,8 @@ class SmoothResult:
     the control points of that curve: the first and last repeated three times (clamping), plus
     those the repair added (two per flanked corner, a corner repeated three times where it had to
     be made sharp); for a fallback they are the waypoints. ``collision_free`` tells whether every
-    consecutive pair of ``points`` passes :func:`uavplan.line_of_sight` (with the corner rule and
-    clearance of the call); it is true unless ``fallback`` is set and the waypoint polyline itself
+    consecutive pair of ``points`` passes the call's test (:func:`uavplan.line_of_sight` with its
+    corner rule, or with ``radius`` the exact clearance plus that chord's deviation bound); it is true unless ``fallback`` is set and the waypoint polyline itself
     collides. ``repairs`` counts the refits. ``length`` is the polyline length of ``points``.
     ``max_curvature`` (1/cells) is the largest analytic curvature ``|P' x P''| / |P'|^3`` at the
     samples of curved segments; it is ``inf`` when a sharp corner turns, or when a fallback
@@ -59,7 +58,7 @@ def prune_floyd(
     path: Any,
     *,
     corner_cutting: bool = False,
-    clearance: float = 0.0,
+    radius: float = 0.0,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
 ) -> np.ndarray:
@@ -72,15 +71,15 @@ def prune_floyd(
     result (tie: fewer waypoints) is returned as a new ``(M, d)`` float64 array.
 
     The result starts and ends at the input's end points, is never longer than the input, and
-    each of its segments passes :func:`uavplan.line_of_sight` (unless it is a segment of the
-    input that already fails it: such segments are kept unchanged). The interpreter is released
-    during the work.
+    each of its segments passes :func:`uavplan.line_of_sight`, or with ``radius > 0`` keeps
+    clearance >= ``radius`` (unless it is a segment of the input that already fails the test:
+    such segments are kept unchanged). The interpreter is released during the work.
     """
     return _core.prune_floyd(
         occupancy(grid, None, "prune_floyd", threshold, unknown),
         as_points("path", path),
         corner_cutting=flag("corner_cutting", corner_cutting),
-        clearance=real("clearance", clearance),
+        radius=real("radius", radius),
     )
 
 
@@ -90,7 +89,7 @@ def bspline(
     *,
     samples_per_segment: int = 20,
     corner_cutting: bool = False,
-    clearance: float = 0.0,
+    radius: float = 0.0,
     max_repairs: int = 50,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
@@ -107,7 +106,9 @@ def bspline(
     :func:`uavplan.line_of_sight`: the guarantee is on the returned samples and the straight
     segments between them; the continuous curve lies within ``max_chord_deviation`` cells of
     those segments (a bound from the control points' second differences, reported in the result),
-    so it keeps that much less clearance than the sampled path at worst.
+    so it keeps that much less clearance than the sampled path at worst. With ``radius > 0`` each
+    chord must instead keep clearance >= ``radius`` plus its own deviation bound, so the
+    continuous curve itself keeps ``radius`` from the blocked squares (cubes) and the border.
 
     Repair: where the samples collide, the corners shaping the offending segments are flanked by
     control points on their legs at 1/4, 1/8, ... 1/2048 of the leg, which pulls the curve onto
@@ -125,7 +126,7 @@ def bspline(
         as_points("waypoints", waypoints),
         samples_per_segment=_as_int("samples_per_segment", samples_per_segment),
         corner_cutting=flag("corner_cutting", corner_cutting),
-        clearance=real("clearance", clearance),
+        radius=real("radius", radius),
         max_repairs=_as_int("max_repairs", max_repairs),
     )
     points, control, collision_free, repairs, fallback, length, max_curvature, deviation = raw

@@ -5,10 +5,10 @@ from collections.abc import Sequence
 from typing import Any, Optional
 
 from . import _core
-from ._args import occupancy
+from ._args import occupancy, points, real
 from .result import PlanResult
 
-__all__ = ["HEURISTICS", "astar", "astar_many", "line_of_sight"]
+__all__ = ["HEURISTICS", "astar", "astar_many", "clearance", "line_of_sight"]
 
 
 def _check_weight(weight: object) -> None:
@@ -28,6 +28,7 @@ def astar(
     weight: float = 1.0,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
+    radius: float = 0.0,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
 ) -> PlanResult:
@@ -43,6 +44,15 @@ def astar(
     8/26 neighbours), so its path can be longer than the shortest. ``max_expansions`` bounds the work; reaching
     it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
     interpreter is released during the search.
+
+    ``radius`` (cells) is a guarantee on the continuous path: every segment of the returned
+    polyline keeps Euclidean distance >= ``radius`` from every blocked cell's square (cube) and
+    from the grid's outside (see :func:`uavplan.clearance`). The search runs on the exact
+    inflation (cells whose centre is closer than ``radius`` are blocked) without corner cutting,
+    which suffices (docs/interpretation.md, "Radius"); ``corner_cutting=True`` with
+    ``radius > 0`` is a ValueError, and so is a ``start`` or ``goal`` closer than ``radius`` to an
+    obstacle or the border. The inflation is computed on each call (O(cells x radius)); the
+    weightings then read the inflated grid.
     """
     _check_weight(weight)
     raw = _core.search(
@@ -53,6 +63,7 @@ def astar(
         weight=weight,
         corner_cutting=corner_cutting,
         max_expansions=max_expansions,
+        radius=real("radius", radius),
     )
     return PlanResult._from_core(raw)
 
@@ -66,6 +77,7 @@ def astar_many(
     weight: float = 1.0,
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
+    radius: float = 0.0,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
 ) -> list[PlanResult]:
@@ -80,6 +92,7 @@ def astar_many(
         weight=weight,
         corner_cutting=corner_cutting,
         max_expansions=max_expansions,
+        radius=real("radius", radius),
     )
     return [PlanResult._from_core(r) for r in raws]
 
@@ -99,3 +112,19 @@ def line_of_sight(
     only entering its interior does. Points must lie within the grid's extent ``[-0.5, n - 0.5]``.
     ``threshold`` and ``unknown`` as for :func:`astar`."""
     return _core.line_of_sight(occupancy(grid, None, "line_of_sight", threshold, unknown), a, b, corner_cutting)
+
+
+def clearance(
+    grid: Any,
+    path: Any,
+    *,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> float:
+    """Exact Euclidean distance (cells) from the polyline ``path`` (an ``(N, d)`` array in cell
+    units; one point: that point) to the blocked cells' squares (cubes; cell ``c`` is the closed
+    unit square centred on ``c``) and to the grid's outside (beyond ``[-0.5, n - 0.5]`` on any
+    axis). 0 if the path touches either. What ``radius=`` guarantees in :func:`astar`,
+    :func:`uavplan.postprocess.prune_floyd` and :func:`uavplan.postprocess.bspline`.
+    ``threshold`` and ``unknown`` as for :func:`astar`."""
+    return _core.clearance(occupancy(grid, None, "clearance", threshold, unknown), points("path", path))

@@ -6,7 +6,7 @@
 //! Cell `c` is the closed unit square (cube) centred on `c`; the outside is the complement of the
 //! box `[-0.5, n_i - 0.5]` on every axis. Unlike `ObstacleDistance` (2D, no border), the border
 //! counts as an obstacle here: a vehicle of radius r must stay r inside the map.
-use super::OccupancyGrid;
+use super::{line_of_sight, OccupancyGrid};
 use crate::error::Result;
 use crate::invalid;
 
@@ -161,6 +161,47 @@ pub fn path_clearance(grid: &OccupancyGrid, points: &[[f64; 3]]) -> Result<f64> 
             return Ok(best);
         }
         cap *= 2.0;
+    }
+}
+
+/// Rounding tolerance (cells) of the radius test: a segment passes with computed clearance
+/// >= radius - TOLERANCE (exact distances equal to the radius may round just below it).
+pub const TOLERANCE: f64 = 1e-9;
+
+/// The segment test of the post-processing stages (pruning, B-spline).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SegmentTest {
+    /// `line_of_sight` under the corner rule: radius 0, the exact collision test.
+    LineOfSight { corner_cutting: bool },
+    /// Exact clearance (`segment_clearance`) >= the radius (> 0); the corner rule is moot.
+    Radius(f64),
+}
+
+impl SegmentTest {
+    /// The test for `radius` (finite, >= 0; the error names `radius`) and the corner rule.
+    pub fn new(radius: f64, corner_cutting: bool) -> Result<Self> {
+        if !radius.is_finite() || radius < 0.0 {
+            return Err(invalid!(
+                "radius: must be a finite number >= 0 (cells), got {radius}"
+            ));
+        }
+        Ok(if radius > 0.0 {
+            Self::Radius(radius)
+        } else {
+            Self::LineOfSight { corner_cutting }
+        })
+    }
+
+    /// Whether the segment `a`-`b` passes, keeping `extra` cells beyond the radius (the
+    /// B-spline's chord deviation); line of sight ignores `extra`.
+    pub fn passes(&self, grid: &OccupancyGrid, a: [f64; 3], b: [f64; 3], extra: f64) -> bool {
+        match *self {
+            Self::LineOfSight { corner_cutting } => line_of_sight(grid, a, b, corner_cutting),
+            Self::Radius(r) => {
+                let need = r + extra;
+                segment_clearance(grid, a, b, need) >= need - TOLERANCE
+            }
+        }
     }
 }
 

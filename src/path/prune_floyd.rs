@@ -7,11 +7,12 @@
 //! the caller's corner rule). Stage (b) runs once from the start and once from the goal, and the
 //! shorter result wins (tie: fewer waypoints, then the start-side one).
 //!
-//! Clearance is the caller's business: pass the grid inflated by the clearance radius
-//! (`grid::distance::inflate`) and every kept segment avoids the inflated cells. Taking the
-//! collision grid rather than a radius lets one inflation serve many calls.
+//! `prune_floyd_with` takes the segment test: line of sight, or with a radius the exact
+//! clearance (`grid::clearance::SegmentTest`), so a shortcut is kept only if its whole segment
+//! stays `radius` from the blocked squares and the border.
 use crate::error::Result;
-use crate::grid::line_of_sight::{check_point, line_of_sight};
+use crate::grid::clearance::SegmentTest;
+use crate::grid::line_of_sight::check_point;
 use crate::grid::OccupancyGrid;
 use crate::invalid;
 use crate::path::metrics::path_length;
@@ -41,9 +42,20 @@ pub fn prune_floyd(
     path: &[[f64; 3]],
     corner_cutting: bool,
 ) -> Result<Vec<[f64; 3]>> {
+    prune_floyd_with(grid, path, SegmentTest::LineOfSight { corner_cutting })
+}
+
+/// `prune_floyd` with the segment test `test`: with `SegmentTest::Radius(r)` every segment of
+/// the result has clearance >= r (up to `clearance::TOLERANCE`), except input segments that
+/// already fail it, kept unchanged.
+pub fn prune_floyd_with(
+    grid: &OccupancyGrid,
+    path: &[[f64; 3]],
+    test: SegmentTest,
+) -> Result<Vec<[f64; 3]>> {
     let pts = checked_path(grid, "path", path)?;
     let keep = drop_straight_runs(&pts);
-    let sees = |a: usize, b: usize| line_of_sight(grid, pts[a], pts[b], corner_cutting);
+    let sees = |a: usize, b: usize| test.passes(grid, pts[a], pts[b], 0.0);
     let forward = shortcut_from_start(&keep, &sees);
     let backward = shortcut_from_goal(&keep, &sees);
     let to_points = |idx: Vec<usize>| idx.into_iter().map(|i| pts[i]).collect::<Vec<_>>();
@@ -160,7 +172,8 @@ fn shortcut_from_goal(keep: &[usize], sees: &impl Fn(usize, usize) -> bool) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::distance::inflate;
+    use crate::grid::clearance::{inflate_to_squares, path_clearance};
+    use crate::grid::line_of_sight;
     use crate::grid::test_grids::grid2;
     use proptest::prelude::*;
 
@@ -329,13 +342,24 @@ mod tests {
             check_guarantees(&g, &path, cc);
         }
 
+        /// Property: a walk on the exact inflation keeps the radius (the theorem at
+        /// `search::radius`), and so does its pruning with that radius, in 2D and 3D.
         #[test]
-        fn pruning_on_an_inflated_grid_keeps_clearance(seed in any::<u64>(), density in 0u64..10) {
-            let g = random_grid(&[20, 20], density, seed);
-            let big = inflate(&g, 1.5).unwrap();
+        fn pruning_with_a_radius_keeps_it(
+            seed in any::<u64>(), density in 0u64..10, radius in 0.1f64..2.5, three_d in any::<bool>()
+        ) {
+            let shape: &[usize] = if three_d { &[9, 10, 8] } else { &[20, 20] };
+            let g = random_grid(shape, density, seed);
+            let big = inflate_to_squares(&g, radius).unwrap();
             let path = random_walk(&big, seed, 80, false);
             prop_assume!(!path.is_empty());
-            check_guarantees(&big, &path, false);
+            prop_assert!(path_clearance(&g, &path).unwrap() >= radius - 1e-9);
+            let out = prune_floyd_with(&g, &path, SegmentTest::new(radius, false).unwrap()).unwrap();
+            prop_assert_eq!(out[0], path[0]);
+            prop_assert_eq!(out[out.len() - 1], path[path.len() - 1]);
+            prop_assert!(path_length(&out) <= path_length(&path) * (1.0 + 1e-12) + 1e-12);
+            let c = path_clearance(&g, &out).unwrap();
+            prop_assert!(c >= radius - 1e-9, "{} < {}", c, radius);
         }
     }
 }

@@ -1,7 +1,7 @@
-//! Bindings of the geometric queries: line of sight, path metrics, distance transform.
+//! Bindings of the geometric queries: line of sight, clearance, path metrics, distance transform.
 use super::convert::{path_points, point};
 use super::grid::PyOccupancyGrid;
-use crate::grid::{distance, line_of_sight::check_point};
+use crate::grid::{clearance::path_clearance, distance, line_of_sight::check_point};
 use crate::path::metrics;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -19,6 +19,19 @@ pub fn line_of_sight(
     let pa = check_point(g, "a", &point("a", a)?)?;
     let pb = check_point(g, "b", &point("b", b)?)?;
     Ok(crate::grid::line_of_sight(g, pa, pb, corner_cutting))
+}
+
+/// Exact distance of an (N, d) path to the blocked squares (cubes) and the grid's outside.
+#[pyfunction]
+pub fn clearance(
+    py: Python<'_>,
+    grid: &Bound<'_, PyAny>,
+    path: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let pts = super::path::points("path", path, g)?;
+    Ok(py.detach(|| path_clearance(g, &pts))?)
 }
 
 #[pyfunction]

@@ -1,12 +1,9 @@
-//! Bindings of the path post-processing: improved Floyd pruning and B-spline smoothing.
-//!
-//! `clearance` is applied here: the grid is inflated by it once per call (with the interpreter
-//! released) and the core runs on the inflated grid. Passing `grid.inflate(r)` with clearance 0
-//! gives the same result without repeating the inflation.
+//! Bindings of the path post-processing: improved Floyd pruning and B-spline smoothing, with
+//! `radius` (exact clearance of the continuous result; 0 = line of sight under the corner rule).
 use super::convert::{path_points, rows_array, type_name};
 use super::grid::PyOccupancyGrid;
-use crate::error::Result;
-use crate::grid::{distance, OccupancyGrid};
+use crate::grid::clearance::SegmentTest;
+use crate::grid::OccupancyGrid;
 use crate::path::prune_floyd as floyd;
 use crate::smooth::{self, BsplineOptions};
 use numpy::PyReadonlyArray2;
@@ -16,23 +13,19 @@ use pyo3::types::PyTuple;
 
 /// Improved Floyd pruning of an (N, d) float64 path; returns the (M, d) pruned path.
 #[pyfunction]
-#[pyo3(signature = (grid, path, corner_cutting=false, clearance=0.0))]
+#[pyo3(signature = (grid, path, corner_cutting=false, radius=0.0))]
 pub fn prune_floyd<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
     path: &Bound<'py, PyAny>,
     corner_cutting: bool,
-    clearance: f64,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
     let pts = points("path", path, g)?;
-    check_clearance(clearance)?;
-    let out = py.detach(|| {
-        with_clearance(g, clearance, |c| {
-            floyd::prune_floyd(c, &pts, corner_cutting)
-        })
-    })?;
+    let test = SegmentTest::new(radius, corner_cutting)?;
+    let out = py.detach(|| floyd::prune_floyd_with(g, &pts, test))?;
     rows_array(py, &out, g.ndim())
 }
 
@@ -40,20 +33,20 @@ pub fn prune_floyd<'py>(
 /// collision_free, repairs, fallback, length, max_curvature, max_chord_deviation).
 #[pyfunction]
 #[pyo3(signature = (grid, waypoints, samples_per_segment=20, corner_cutting=false,
-    clearance=0.0, max_repairs=50))]
+    radius=0.0, max_repairs=50))]
 pub fn bspline<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
     waypoints: &Bound<'py, PyAny>,
     samples_per_segment: i64,
     corner_cutting: bool,
-    clearance: f64,
+    radius: f64,
     max_repairs: i64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
     let pts = points("waypoints", waypoints, g)?;
-    check_clearance(clearance)?;
+    SegmentTest::new(radius, corner_cutting)?;
     let samples_per_segment = usize::try_from(samples_per_segment)
         .ok()
         .filter(|&s| s > 0)
@@ -71,8 +64,9 @@ pub fn bspline<'py>(
         samples_per_segment,
         corner_cutting,
         max_repairs,
+        radius,
     };
-    let s = py.detach(|| with_clearance(g, clearance, |c| smooth::bspline(c, &pts, &opts)))?;
+    let s = py.detach(|| smooth::bspline(g, &pts, &opts))?;
     let d = g.ndim();
     (
         rows_array(py, &s.points, d)?,
@@ -87,32 +81,13 @@ pub fn bspline<'py>(
         .into_pyobject(py)
 }
 
-/// Runs `work` on `grid`, or on `grid` inflated by `clearance` when it is positive.
-fn with_clearance<T>(
-    grid: &OccupancyGrid,
-    clearance: f64,
-    work: impl FnOnce(&OccupancyGrid) -> Result<T>,
-) -> Result<T> {
-    if clearance > 0.0 {
-        work(&distance::inflate(grid, clearance)?)
-    } else {
-        work(grid)
-    }
-}
-
-fn check_clearance(clearance: f64) -> PyResult<()> {
-    if clearance.is_finite() && clearance >= 0.0 {
-        Ok(())
-    } else {
-        Err(PyValueError::new_err(format!(
-            "clearance: must be a finite number >= 0 (cells), got {clearance}"
-        )))
-    }
-}
-
 /// The points of an (N, d) float64 array argument `what`, with d the grid's dimension. Range
 /// and finiteness are checked by the core.
-fn points(what: &str, obj: &Bound<'_, PyAny>, grid: &OccupancyGrid) -> PyResult<Vec<[f64; 3]>> {
+pub(super) fn points(
+    what: &str,
+    obj: &Bound<'_, PyAny>,
+    grid: &OccupancyGrid,
+) -> PyResult<Vec<[f64; 3]>> {
     let nd = grid.ndim();
     let arr: PyReadonlyArray2<'_, f64> = obj.extract().map_err(|_| {
         let shape = obj

@@ -2,9 +2,7 @@
 use super::convert::{cell, cells, positive_count, real, rows_array};
 use super::grid::PyOccupancyGrid;
 use crate::path::metrics;
-use crate::search::{
-    self as planner, Heuristic, Neighborhood, SearchOptions, SearchOutcome, Weighting,
-};
+use crate::search::{Heuristic, Neighborhood, RadiusGrid, SearchOptions, SearchOutcome, Weighting};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -107,7 +105,7 @@ fn outcome<'py>(py: Python<'py>, o: SearchOutcome, d: usize) -> PyResult<Bound<'
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, heuristic="octile", weighting="constant", weight=None,
     obstacle_factor=true, dynamic_weight=true, w_max=None, w_min=None, max_iterations=None,
-    corner_cutting=false, max_expansions=None, neighborhood="full"))]
+    corner_cutting=false, max_expansions=None, neighborhood="full", radius=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn search<'py>(
     py: Python<'py>,
@@ -125,6 +123,7 @@ pub fn search<'py>(
     corner_cutting: bool,
     max_expansions: Option<Bound<'py, PyAny>>,
     neighborhood: &str,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let (s, t) = (cell("start", start)?, cell("goal", goal)?);
@@ -144,14 +143,17 @@ pub fn search<'py>(
     .options()?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let out = py.detach(|| pool.with(|ws| planner::astar(grid, &s, &t, &opts, ws)))?;
+    let out = py.detach(|| {
+        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting)?;
+        pool.with(|ws| rg.astar(&s, &t, &opts, ws))
+    })?;
     outcome(py, out, grid.ndim())
 }
 
 #[pyfunction]
 #[pyo3(signature = (grid, starts, goals, *, heuristic="octile", weighting="constant", weight=None,
     obstacle_factor=true, dynamic_weight=true, w_max=None, w_min=None, max_iterations=None,
-    corner_cutting=false, max_expansions=None, neighborhood="full"))]
+    corner_cutting=false, max_expansions=None, neighborhood="full", radius=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn search_many<'py>(
     py: Python<'py>,
@@ -169,6 +171,7 @@ pub fn search_many<'py>(
     corner_cutting: bool,
     max_expansions: Option<Bound<'py, PyAny>>,
     neighborhood: &str,
+    radius: f64,
 ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
@@ -196,7 +199,10 @@ pub fn search_many<'py>(
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
-    let results = py.detach(|| planner::astar_many(grid, &queries, &opts, pool));
+    let results = py.detach(|| {
+        RadiusGrid::new(grid, radius, opts.corner_cutting)
+            .map(|rg| rg.astar_many(&queries, &opts, pool))
+    })?;
     results
         .into_iter()
         .enumerate()

@@ -17,14 +17,15 @@
 //!   segments is emitted as a straight run, ends exact where they are waypoints, sampled evenly
 //!   at the same density (the interior samples are dropped if rounding would make them
 //!   collide). A two-waypoint input is therefore the straight segment.
-//! - The returned polyline (the samples) is what is collision-checked: every pair of consecutive
-//!   samples must pass `line_of_sight` on the given grid (pass an inflated grid for clearance).
-//!   The guarantee is about those samples; the continuous curve between two of them stays
-//!   within `max_chord_deviation` of their chord. With C(t) the segment above, C''(t) =
+//! - The returned polyline (the samples) is what is collision-checked: with radius 0 every pair
+//!   of consecutive samples must pass `line_of_sight` on the given grid; the continuous curve
+//!   between two of them stays within `max_chord_deviation` of their chord. With a radius r > 0
+//!   a chord must have exact clearance >= r + its own deviation bound (`SegmentTest`), so the
+//!   continuous curve itself keeps r from the blocked squares and the border. With C(t) the segment above, C''(t) =
 //!   (1 - t)(P0 - 2 P1 + P2) + t (P1 - 2 P2 + P3) is linear in t, so on a chord over
 //!   [t0, t0 + h] (h = 1/s) the curve is within h^2/8 max(|C''(t0)|, |C''(t0 + h)|) of the chord
 //!   (linear interpolation error), at most max|Δ²P| / (8 s^2). Straight runs lie on their leg
-//!   (deviation 0). Inflate the grid by that bound to make the curve itself collision-free.
+//!   (deviation 0).
 //! - Repair (see `repair`): where samples collide, control points are added on the legs next to
 //!   the responsible corners, then those corners are made sharp, refitting each time, up to
 //!   `max_repairs` refits; if it still collides, the waypoint polyline itself is returned with
@@ -34,7 +35,8 @@
 //!   that turns, or a fallback polyline that turns, gives infinity.
 use super::repair::{straight_leg, Control, ControlPolygon};
 use crate::error::Result;
-use crate::grid::{line_of_sight, OccupancyGrid};
+use crate::grid::clearance::SegmentTest;
+use crate::grid::OccupancyGrid;
 use crate::invalid;
 use crate::path::metrics::{path_length, turning_angle_deg};
 use crate::path::prune_floyd::checked_path;
@@ -53,6 +55,9 @@ pub struct BsplineOptions {
     pub corner_cutting: bool,
     /// Most refits the repair may do before falling back to the polyline.
     pub max_repairs: usize,
+    /// Clearance (cells) the continuous curve must keep from blocked squares and the border;
+    /// 0 checks the samples' chords with `line_of_sight`.
+    pub radius: f64,
 }
 
 impl Default for BsplineOptions {
@@ -61,6 +66,7 @@ impl Default for BsplineOptions {
             samples_per_segment: 20,
             corner_cutting: false,
             max_repairs: 50,
+            radius: 0.0,
         }
     }
 }
@@ -74,7 +80,8 @@ pub struct Smoothed {
     /// Control points of the returned curve, clamping and sharp-corner repeats included (the
     /// waypoints themselves for a fallback).
     pub control_points: Vec<[f64; 3]>,
-    /// Whether every consecutive pair of `points` passes `line_of_sight`.
+    /// Whether every consecutive pair of `points` passes the test (line of sight, or with a
+    /// radius clearance >= radius + the chord's deviation bound).
     pub collision_free: bool,
     /// Number of refits the repair did.
     pub repairs: usize,
@@ -141,7 +148,8 @@ pub fn bspline(
                 (MAX_SAMPLES - 1) / (3 * n)
             )
         })?;
-    let clear = |a: [f64; 3], b: [f64; 3]| line_of_sight(grid, a, b, opts.corner_cutting);
+    let test = SegmentTest::new(opts.radius, opts.corner_cutting)?;
+    let clear = |a: [f64; 3], b: [f64; 3]| test.passes(grid, a, b, 0.0);
     if n == 1 {
         return Ok(Smoothed {
             collision_free: clear(w[0], w[0]),
@@ -162,9 +170,9 @@ pub fn bspline(
         let bad: Vec<(usize, usize)> = curve
             .points
             .windows(2)
-            .zip(&curve.chords)
-            .filter(|(p, _)| !clear(p[0], p[1]))
-            .map(|(_, &ks)| ks)
+            .zip(curve.chords.iter().zip(&curve.deviations))
+            .filter(|(p, (_, &dev))| !test.passes(grid, p[0], p[1], dev))
+            .map(|(_, (&ks, _))| ks)
             .collect();
         if bad.is_empty() {
             let sharp = poly.has_sharp_turn();
@@ -290,11 +298,12 @@ impl Segment {
 }
 
 /// The sampled curve: its points, for each chord (consecutive pair) the range of segments it
-/// belongs to, the largest curvature at the samples of curved segments, and the bound on the
-/// curve's distance from its chords.
+/// belongs to and the bound on the curve's distance from it, the largest curvature at the
+/// samples of curved segments, and the largest of those bounds.
 struct Curve {
     points: Vec<[f64; 3]>,
     chords: Vec<(usize, usize)>,
+    deviations: Vec<f64>,
     max_curvature: f64,
     max_deviation: f64,
 }
@@ -310,6 +319,7 @@ impl Curve {
         let mut c = Curve {
             points: vec![segments[0].point(0.0)],
             chords: Vec::with_capacity(nseg * s),
+            deviations: Vec::with_capacity(nseg * s),
             max_curvature: 0.0,
             max_deviation: 0.0,
         };
@@ -323,7 +333,9 @@ impl Curve {
                         c.points.push(seg.point(t));
                         c.chords.push((k, k));
                         let t0 = (j - 1) as f64 / s as f64;
-                        c.max_deviation = c.max_deviation.max(seg.chord_deviation(t0, t));
+                        let dev = seg.chord_deviation(t0, t);
+                        c.deviations.push(dev);
+                        c.max_deviation = c.max_deviation.max(dev);
                     }
                     if let Some(kappa) = seg.curvature(t) {
                         c.max_curvature = c.max_curvature.max(kappa);
@@ -355,10 +367,12 @@ impl Curve {
                 .all(|p| clear(p[0], p[1]));
             if dense {
                 c.chords.extend(std::iter::repeat_n((k, last), inner.len()));
+                c.deviations.extend(std::iter::repeat_n(0.0, inner.len()));
                 c.points.extend(inner);
             }
             c.points.push(b);
             c.chords.push((k, last));
+            c.deviations.push(0.0);
             k = last + 1;
         }
         c
@@ -368,6 +382,7 @@ impl Curve {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::line_of_sight;
     use crate::grid::test_grids::grid2;
     use proptest::prelude::*;
 
@@ -737,6 +752,7 @@ mod tests {
                 samples_per_segment: samples,
                 corner_cutting: cc,
                 max_repairs: 1000,
+                ..Default::default()
             };
             let s = bspline(&g, &w, &o).unwrap();
             prop_assume!(!s.fallback);
@@ -745,6 +761,62 @@ mod tests {
                 worst <= s.max_chord_deviation + 1e-9,
                 "{} > {}", worst, s.max_chord_deviation
             );
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Property: with a radius, smoothing a polyline that keeps it never falls back, and the
+        /// continuous curve (evaluated 8 times denser than the samples) keeps the radius, 2D and 3D.
+        #[test]
+        fn with_a_radius_the_continuous_curve_keeps_it(
+            seed in any::<u64>(),
+            density in 0u64..8,
+            radius in 0.1f64..2.0,
+            three_d in any::<bool>(),
+            samples in 2usize..10,
+        ) {
+            use crate::grid::clearance::path_clearance;
+            let mut x = seed | 1;
+            let mut rnd = move || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x
+            };
+            let shape: Vec<usize> = if three_d { vec![10, 9, 8] } else { vec![20, 18] };
+            let n: usize = shape.iter().product();
+            let flags: Vec<bool> = (0..n).map(|_| rnd() % 100 < density).collect();
+            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let test = SegmentTest::new(radius, false).unwrap();
+            let mut w: Vec<[f64; 3]> = vec![];
+            for _ in 0..30 {
+                let c = [0, 1, 2].map(|k| (rnd() % g.dims()[k] as u64) as f64);
+                let ok = path_clearance(&g, &[c]).unwrap() >= radius
+                    && w.last().is_none_or(|&p| test.passes(&g, p, c, 0.0));
+                if ok {
+                    w.push(c);
+                }
+            }
+            prop_assume!(w.len() >= 2);
+            let o = BsplineOptions {
+                samples_per_segment: samples,
+                max_repairs: 1000,
+                radius,
+                ..Default::default()
+            };
+            let s = bspline(&g, &w, &o).unwrap();
+            prop_assert!(s.collision_free && !s.fallback);
+            prop_assert!(path_clearance(&g, &s.points).unwrap() >= radius - 1e-9);
+            let dense = 8 * samples;
+            for q in s.control_points.windows(4) {
+                let seg = Segment::new([q[0], q[1], q[2], q[3]]);
+                for j in 0..=dense {
+                    let p = seg.point(j as f64 / dense as f64);
+                    let c = path_clearance(&g, &[p]).unwrap();
+                    prop_assert!(c >= radius - 1e-9, "curve point {:?}: {} < {}", p, c, radius);
+                }
+            }
         }
     }
 

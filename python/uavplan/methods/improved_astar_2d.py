@@ -19,7 +19,7 @@ from typing import Any, Optional
 import numpy as np
 
 from .. import _core
-from .._args import occupancy
+from .._args import occupancy, real
 from .._core import OccupancyGrid
 from ..metrics import path_length, turning_angle
 from ..postprocess import SmoothResult, bspline, prune_floyd
@@ -111,15 +111,16 @@ def traditional_2d(
     *,
     heuristic: str = "euclidean",
     corner_cutting: bool = False,
+    radius: float = 0.0,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
 ) -> MethodResult:
     """The paper's baseline: plain A* (f = g + h), all eight neighbours, no post-processing.
     Its metrics are those of the raw grid path, as in the paper's "Traditional" rows (turning
-    angles are multiples of 45 degrees). ``threshold`` and ``unknown`` as for
-    :func:`uavplan.astar`."""
+    angles are multiples of 45 degrees). ``radius`` as for :func:`uavplan.astar` (the path keeps
+    that clearance). ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     occupancy = _occupancy(grid, threshold, unknown)
-    search = astar(occupancy, start, goal, heuristic=heuristic, corner_cutting=corner_cutting)
+    search = astar(occupancy, start, goal, heuristic=heuristic, corner_cutting=corner_cutting, radius=radius)
     return _assemble("traditional", search, None, None, 0.0, 0.0)
 
 
@@ -136,7 +137,7 @@ def improved_2d(
     prune: bool = True,
     smooth: bool = True,
     samples_per_segment: int = 20,
-    clearance: float = 0.0,
+    radius: float = 0.0,
     corner_cutting: bool = False,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
@@ -146,9 +147,10 @@ def improved_2d(
     (``five_direction``; ``strict=True`` keeps the paper's "no path" when the pruned search
     fails, otherwise the full neighbourhood is searched as a fallback), then improved Floyd
     pruning (``prune``) and a cubic B-spline (``smooth``; of the pruned waypoints, or of the raw
-    path when not pruned). ``clearance`` and ``corner_cutting`` are passed to the
-    post-processing stages (the search takes ``corner_cutting`` too); ``samples_per_segment`` to
-    the B-spline. The defaults are the paper's method in full, with Euclidean h. ``threshold``
+    path when not pruned). ``radius`` and ``corner_cutting`` are passed to the search and the
+    post-processing stages; with ``radius > 0`` every stage (raw, pruned, and the continuous
+    B-spline) keeps clearance >= ``radius`` from the blocked squares and the border (see
+    :func:`uavplan.astar`). ``samples_per_segment`` goes to the B-spline. The defaults are the paper's method in full, with Euclidean h. ``threshold``
     and ``unknown`` as for :func:`uavplan.astar`.
     """
     if strict and not five_direction:
@@ -164,13 +166,14 @@ def improved_2d(
         dynamic_weight=dynamic_weight,
         corner_cutting=corner_cutting,
         neighborhood=("five_strict" if strict else "five") if five_direction else "full",
+        radius=real("radius", radius),
     )
     search = PlanResult._from_core(raw)
     pruned = smoothed = None
     prune_s = smooth_s = 0.0
     if search.found and prune:
         clock = time.perf_counter()
-        pruned = prune_floyd(occupancy, search.path, corner_cutting=corner_cutting, clearance=clearance)
+        pruned = prune_floyd(occupancy, search.path, corner_cutting=corner_cutting, radius=radius)
         prune_s = time.perf_counter() - clock
     if search.found and smooth:
         clock = time.perf_counter()
@@ -179,7 +182,7 @@ def improved_2d(
             search.path if pruned is None else pruned,
             samples_per_segment=samples_per_segment,
             corner_cutting=corner_cutting,
-            clearance=clearance,
+            radius=radius,
         )
         smooth_s = time.perf_counter() - clock
     return _assemble("improved", search, pruned, smoothed, prune_s, smooth_s)

@@ -1,0 +1,185 @@
+//! A* for a vehicle of radius r: the search runs on the exact inflation I_r
+//! (`grid::clearance::inflate_to_squares`) without corner cutting, and every returned path keeps
+//! Euclidean distance >= r from the blocked squares (cubes) and the grid's outside along its
+//! whole continuous polyline, not only at the cell centres.
+//!
+//! Theorem: on I_r, a move whose bounding box of cells is free in I_r (the no-corner-cutting
+//! rule) keeps distance >= r along its segment. Proof: a point p of the segment lies in the box
+//! spanned by the move's cell centres. For an obstacle square centred on an integer q outside
+//! those cells, each per-axis term max(|p_i - q_i| - 0.5, 0) is monotone in p_i over
+//! [c_i, c_i + 1] (q_i <= c_i or q_i >= c_i + 1), so the distance is smallest at a corner of the
+//! box, a cell centre of the move's bounding box, whose clearance is >= r; an obstacle among the
+//! move's cells is excluded, since they are free in I_r (r > 0). The outside's distance is
+//! concave along each axis, so it is also smallest at a corner.
+//!
+//! The inflation is computed once per call, O(N r) (nothing is cached on the grid yet).
+use super::astar::{astar, SearchOptions, SearchOutcome};
+use super::workspace::{Workspace, WorkspacePool};
+use crate::error::Result;
+use crate::grid::clearance::{inflate_to_squares, path_clearance};
+use crate::grid::OccupancyGrid;
+use crate::invalid;
+use rayon::prelude::*;
+
+/// A grid prepared for planning with `radius`: the exact inflation when radius > 0.
+pub struct RadiusGrid<'g> {
+    grid: &'g OccupancyGrid,
+    inflated: Option<OccupancyGrid>,
+    radius: f64,
+}
+
+impl<'g> RadiusGrid<'g> {
+    /// Validates `radius` (finite, >= 0) and the corner rule (radius > 0 needs no corner
+    /// cutting, which the theorem above relies on) and inflates once.
+    pub fn new(grid: &'g OccupancyGrid, radius: f64, corner_cutting: bool) -> Result<Self> {
+        if !radius.is_finite() || radius < 0.0 {
+            return Err(invalid!(
+                "radius: must be a finite number >= 0 (cells), got {radius}"
+            ));
+        }
+        if radius > 0.0 && corner_cutting {
+            return Err(invalid!(
+                "radius: needs corner_cutting=False (the clearance guarantee holds for moves \
+                 whose bounding box is free), got corner_cutting=True with radius {radius}"
+            ));
+        }
+        let inflated = (radius > 0.0)
+            .then(|| inflate_to_squares(grid, radius))
+            .transpose()?;
+        Ok(Self {
+            grid,
+            inflated,
+            radius,
+        })
+    }
+
+    /// The grid the search runs on.
+    pub fn planning(&self) -> &OccupancyGrid {
+        self.inflated.as_ref().unwrap_or(self.grid)
+    }
+
+    /// Checks an end point named `what`: a free cell of the grid whose centre has clearance >=
+    /// radius.
+    pub fn check(&self, what: &str, p: &[i64]) -> Result<()> {
+        let q = self.grid.free_cell(what, p)?;
+        if self.planning().is_blocked(q.map(|v| v as i64)) {
+            let clear = path_clearance(self.grid, &[q.map(|v| v as f64)])?;
+            let cell: Vec<String> = p.iter().map(i64::to_string).collect();
+            return Err(invalid!(
+                "{what}: cell ({}) is closer than radius {} to an obstacle or the grid's border \
+                 (its clearance is {clear:.4}); pick a cell with clearance >= radius or a \
+                 smaller radius",
+                cell.join(", "),
+                self.radius
+            ));
+        }
+        Ok(())
+    }
+
+    /// A* from `start` to `goal` with the clearance guarantee.
+    pub fn astar(
+        &self,
+        start: &[i64],
+        goal: &[i64],
+        options: &SearchOptions,
+        ws: &mut Workspace,
+    ) -> Result<SearchOutcome> {
+        self.check("start", start)?;
+        self.check("goal", goal)?;
+        astar(self.planning(), start, goal, options, ws)
+    }
+
+    /// Many queries in parallel on all cores; each result is that query's own `Result`.
+    pub fn astar_many(
+        &self,
+        queries: &[(Vec<i64>, Vec<i64>)],
+        options: &SearchOptions,
+        pool: &WorkspacePool,
+    ) -> Vec<Result<SearchOutcome>> {
+        queries
+            .par_iter()
+            .map(|(s, g)| pool.with(|ws| self.astar(s, g, options, ws)))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::clearance::path_clearance;
+    use crate::grid::test_grids::grid2;
+    use crate::search::SearchStatus;
+    use proptest::prelude::*;
+
+    fn cells_to_points(path: &[[usize; 3]]) -> Vec<[f64; 3]> {
+        path.iter().map(|c| c.map(|v| v as f64)).collect()
+    }
+
+    #[test]
+    fn errors_name_the_argument() {
+        let g = grid2(9, &[[4, 4]]);
+        let bad = |r: f64, cc: bool| match RadiusGrid::new(&g, r, cc) {
+            Err(crate::CoreError::InvalidArgument(m)) => m,
+            _ => panic!("accepted radius {r}"),
+        };
+        assert!(bad(-1.0, false).starts_with("radius:"));
+        assert!(bad(f64::NAN, false).starts_with("radius:"));
+        assert!(bad(f64::INFINITY, false).starts_with("radius:"));
+        assert!(bad(1.0, true).contains("corner_cutting=False"));
+        assert!(RadiusGrid::new(&g, 0.0, true).is_ok());
+        let rg = RadiusGrid::new(&g, 1.5, false).unwrap();
+        let mut ws = Workspace::default();
+        let opts = SearchOptions::default();
+        let msg = rg.astar(&[4, 5], &[1, 1], &opts, &mut ws).unwrap_err();
+        assert!(msg
+            .to_string()
+            .starts_with("start: cell (4, 5) is closer than radius 1.5"));
+        let msg = rg.astar(&[1, 1], &[0, 3], &opts, &mut ws).unwrap_err();
+        assert!(msg.to_string().starts_with("goal:"), "{msg}");
+        let out = rg.astar(&[1, 1], &[7, 7], &opts, &mut ws).unwrap();
+        assert_eq!(out.status, SearchStatus::Found);
+        assert!(path_clearance(&g, &cells_to_points(&out.path)).unwrap() >= 1.5);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(100))]
+
+        /// Property (the theorem): every path found with a radius keeps that clearance along its
+        /// continuous polyline, in 2D and 3D.
+        #[test]
+        fn paths_keep_the_radius(
+            three_d in any::<bool>(),
+            seed in any::<u64>(),
+            density in 0u64..5,
+            radius in 0.0f64..2.5,
+        ) {
+            let shape: Vec<usize> = if three_d { vec![9, 8, 7] } else { vec![16, 13] };
+            let n: usize = shape.iter().product();
+            let mut s = seed | 1;
+            let flags: Vec<bool> = (0..n).map(|_| {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                s % 16 < density
+            }).collect();
+            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let rg = RadiusGrid::new(&g, radius, false).unwrap();
+            let free: Vec<[i64; 3]> = (0..n)
+                .map(|i| {
+                    let c = if three_d { [i / 56, i / 7 % 8, i % 7] } else { [i / 13, i % 13, 0] };
+                    c.map(|v| v as i64)
+                })
+                .filter(|&c| !rg.planning().is_blocked(c))
+                .collect();
+            prop_assume!(free.len() >= 2);
+            let d = shape.len();
+            let (a, b) = (&free[0][..d], &free[free.len() - 1][..d]);
+            let mut ws = Workspace::default();
+            let out = rg.astar(a, b, &SearchOptions::default(), &mut ws).unwrap();
+            if out.status == SearchStatus::Found {
+                let c = path_clearance(&g, &cells_to_points(&out.path)).unwrap();
+                prop_assert!(c >= radius - 1e-9, "{} < {}", c, radius);
+            }
+        }
+    }
+}
