@@ -12,6 +12,7 @@ __all__ = [
     "apf_field",
     "bezier",
     "bspline",
+    "clearance",
     "fusion_run",
     "line_of_sight",
     "paper_terrain",

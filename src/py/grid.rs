@@ -14,8 +14,8 @@ use std::sync::Arc;
 /// `unknown` ("blocked" or "free") decides negative values and NaN (NaN is refused without it,
 /// negatives are then ordinary values). Planners accept it
 /// wherever they accept an array, and repeated queries on it reuse the search memory kept with
-/// it. `shape`, `ndim`, `blocked_count`, `to_numpy()` and `inflate(radius)` (obstacles grown by `radius` cells,
-/// exact Euclidean distance transform) answer questions about it.
+/// it. `shape`, `ndim`, `blocked_count`, `to_numpy()` and `inflate(radius)` (obstacles grown by `radius` cells
+/// between centres; not a segment guarantee: use `radius=`) answer questions about it.
 #[pyclass(name = "OccupancyGrid", module = "uavplan", frozen)]
 pub struct PyOccupancyGrid {
     pub grid: Arc<OccupancyGrid>,
@@ -293,9 +293,11 @@ impl PyOccupancyGrid {
         }
     }
 
-    /// A grid whose obstacles are grown by a Euclidean `radius` in cells (a cell becomes blocked
-    /// when a blocked cell's centre lies within `radius` of its centre). Computed with one exact
-    /// distance transform; the interpreter is released meanwhile.
+    /// A grid whose obstacles are grown by a Euclidean `radius` in cells, measured between cell
+    /// centres: a cell becomes blocked when a blocked cell's centre lies within `radius` of its
+    /// centre. Not a clearance guarantee for segments (a path on it can pass closer than
+    /// `radius` to a blocked square); for that, pass `radius=` to the planners. Computed with one
+    /// exact distance transform; the interpreter is released meanwhile.
     fn inflate(&self, py: Python<'_>, radius: &Bound<'_, PyAny>) -> PyResult<Self> {
         let radius = real("radius", radius)?;
         let grid = self.grid.clone();

@@ -46,7 +46,6 @@ pub fn bspline<'py>(
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
     let pts = points("waypoints", waypoints, g)?;
-    SegmentTest::new(radius, corner_cutting)?;
     let samples_per_segment = usize::try_from(samples_per_segment)
         .ok()
         .filter(|&s| s > 0)
