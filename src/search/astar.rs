@@ -6,11 +6,10 @@ use super::neighborhood::{
 use super::open_list::{Keyed, OpenList};
 use super::status::SearchStatus;
 use super::weighting::{WeightPlan, Weighting};
-use super::workspace::{NodeStore, Store, Workspace, WorkspacePool, NO_PARENT};
+use super::workspace::{NodeStore, Store, Workspace, NO_PARENT};
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::invalid;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Options of a search; `Default` is optimal octile A* without corner cutting.
@@ -139,19 +138,6 @@ pub fn astar(
     }
     out.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
-}
-
-/// Runs many queries in parallel on all cores; each result is that query's own `Result`.
-pub fn astar_many(
-    grid: &OccupancyGrid,
-    queries: &[(Vec<i64>, Vec<i64>)],
-    options: &SearchOptions,
-    pool: &WorkspacePool,
-) -> Vec<Result<SearchOutcome>> {
-    queries
-        .par_iter()
-        .map(|(s, g)| pool.with(|ws| astar(grid, s, g, options, ws)))
-        .collect()
 }
 
 /// One search run: everything fixed for the query.

@@ -9,7 +9,7 @@ mod status;
 pub mod weighting;
 mod workspace;
 
-pub use astar::{astar, astar_many, SearchOptions, SearchOutcome};
+pub use astar::{astar, SearchOptions, SearchOutcome};
 pub use heuristic::Heuristic;
 pub use neighborhood::Neighborhood;
 pub use radius::RadiusGrid;
