@@ -219,3 +219,17 @@ def test_corner_cutting_with_a_radius_is_refused():
     with pytest.raises(ValueError, match="^radius: needs corner_cutting=False"):
         improved_2d(grid, (3, 3), (4, 4), radius=1.0, corner_cutting=True)
     assert astar(grid, (3, 3), (4, 4), radius=0.0, corner_cutting=True).found
+
+
+def test_radius_study_keeps_the_radius_where_the_old_recipe_does_not_promise_it():
+    from uavplan.experiments import method1
+
+    room = np.kron(load_movingai(Path(__file__).parent / "data" / "room-64-64-8.map"), np.ones((3, 3), dtype=bool))
+    table = method1.radius_study(room, radius=1.5, queries=6, seed=2)
+    rows = {row[0]: row for row in table.rows}
+    new = rows["radius=1.5"]
+    assert new[1] == "6/6" and all(v >= 1.5 - 1e-9 for v in new[2:])
+    old = rows["inflate(1.5) + line of sight"]
+    assert old[2] >= 1.5 - 1e-9  # the raw grid path of the inflated grid keeps it; later stages need not
+    with pytest.raises(ValueError, match="grid"):
+        method1.radius_study(np.zeros((4, 4, 4), dtype=bool))

@@ -16,7 +16,10 @@ from typing import Any, Callable, Optional
 
 import numpy as np
 
+from .._core import OccupancyGrid
 from ..maps.blocks import paper_2d, random_2d
+from ..postprocess import bspline, prune_floyd
+from ..search import astar, clearance
 from ..methods.improved_astar_2d import (
     PAPER_DIRECTIONS,
     Improvements,
@@ -48,6 +51,7 @@ __all__ = [
     "ablation",
     "best_of",
     "comparison",
+    "radius_study",
     "statistics",
     "table1",
     "table2",
@@ -286,6 +290,54 @@ _STATS_CLAIMS = (
     ("faster", "Method 1 plans faster (search, pruning and smoothing)", 0),
     ("faster_search", "Method 1's search alone is faster", 5),
 )
+
+
+def radius_study(grid: Any, *, radius: float = 1.5, queries: int = 12, seed: int = 0) -> Table:
+    """Beyond the paper: planning for a UAV of ``radius`` cells on ``grid`` (2D), the exact
+    clearance (:func:`uavplan.clearance`, to the true blocked squares and the border) of every
+    stage, the raw A* path, the Floyd-pruned path and the B-spline, over ``queries`` seeded
+    start/goal pairs whose cells keep ``radius``: with ``radius=`` (the guarantee) against the
+    older recipe of planning, pruning and smoothing on ``OccupancyGrid(grid).inflate(radius)``
+    (centre distances, checked with line of sight)."""
+    occupancy = OccupancyGrid(grid)
+    if occupancy.ndim != 2:
+        raise ValueError(f"grid: the radius study plans on 2D grids [x, y], got shape {occupancy.shape}")
+    rng = np.random.default_rng(seed)
+    free = np.argwhere(occupancy.to_numpy() == 0)
+    rng.shuffle(free)
+    safe = [tuple(int(v) for v in c) for c in free if clearance(occupancy, [c.astype(float)]) >= radius]
+    if len(safe) < 2 * queries:
+        raise ValueError(f"grid: fewer than {2 * queries} cells keep radius {radius}; lower radius or queries")
+    pairs = list(zip(safe[:queries], safe[queries : 2 * queries]))
+    inflated = occupancy.inflate(radius)
+    recipes = (
+        (f"inflate({radius:g}) + line of sight", inflated, 0.0),
+        (f"radius={radius:g}", occupancy, radius),
+    )
+    rows = []
+    for label, planning_grid, r in recipes:
+        stages: dict[str, list[float]] = {"raw": [], "pruned": [], "smooth": []}
+        for start, goal in pairs:
+            found = astar(planning_grid, start, goal, radius=r)
+            if not found.found:
+                continue
+            pruned = prune_floyd(planning_grid, found.path, radius=r)
+            smooth = bspline(planning_grid, pruned, radius=r)
+            for stage, path in (("raw", found.path), ("pruned", pruned), ("smooth", smooth.points)):
+                stages[stage].append(clearance(occupancy, np.asarray(path, dtype=float)))
+        found_count = len(stages["raw"])
+        rows.append((label, f"{found_count}/{len(pairs)}", *(min(v) if v else math.nan for v in stages.values())))
+    return Table(
+        title=f"Radius study: the clearance of every stage for a UAV of radius {radius:g}",
+        columns=("Recipe", "Found", "Min clearance raw", "Min clearance pruned", "Min clearance B-spline"),
+        rows=tuple(rows),
+        notes=(
+            f"{queries} start/goal pairs drawn with seed {seed} among the cells keeping {radius:g}; clearance: exact distance of "
+            "the path (every segment) to the blocked squares and the border, the minimum over the pairs that were found.",
+            "The B-spline column is of its samples and the segments between them; with radius= the continuous curve keeps the "
+            "radius too (each chord is checked with the radius plus its chord-deviation bound).",
+        ),
+    )
 
 
 # --- Tables 2 and 3 -------------------------------------------------------------------------
