@@ -8,6 +8,7 @@ with the paper's MATLAB times. :func:`reproduce` backs ``uavplan reproduce``.
 from __future__ import annotations
 
 import dataclasses
+import math
 import numbers
 from collections.abc import Sequence
 from concurrent.futures import Executor
@@ -18,8 +19,6 @@ import numpy as np
 
 from .._core import OccupancyGrid
 from ..maps.blocks import paper_2d, random_2d
-from ..postprocess import bspline, prune_floyd
-from ..search import astar, clearance
 from ..methods.improved_astar_2d import (
     PAPER_DIRECTIONS,
     Improvements,
@@ -29,6 +28,8 @@ from ..methods.improved_astar_2d import (
     kept_directions,
     traditional_2d,
 )
+from ..postprocess import bspline, prune_floyd
+from ..search import astar, clearance
 from .claims import Claim, decide
 from .table import (
     Cell,
