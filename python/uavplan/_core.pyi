@@ -191,4 +191,5 @@ def bezier(
     spacing: float = 0.5,
     corner_cutting: bool = False,
     max_rounds: int = 30,
+    radius: float = 0.0,
 ) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float, float]: ...

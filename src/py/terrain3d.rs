@@ -197,7 +197,9 @@ pub fn aco<'py>(
 /// joints (J, d), controls (P, degree + 1, d), durations (P,), rounds, inserted,
 /// collision_free, length, max_chord_deviation).
 #[pyfunction]
-#[pyo3(signature = (grid, waypoints, *, degree=3, spacing=0.5, corner_cutting=false, max_rounds=30))]
+#[pyo3(signature = (grid, waypoints, *, degree=3, spacing=0.5, corner_cutting=false, max_rounds=30,
+    radius=0.0))]
+#[allow(clippy::too_many_arguments)]
 pub fn bezier<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
@@ -206,6 +208,7 @@ pub fn bezier<'py>(
     spacing: f64,
     corner_cutting: bool,
     max_rounds: usize,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let grid = &*g.get().grid;
@@ -222,6 +225,7 @@ pub fn bezier<'py>(
         spacing,
         corner_cutting,
         max_rounds,
+        radius,
     };
     let o = py.detach(|| bezier_smooth(grid, &pts, &opts))?;
     let flat: Vec<f64> = o

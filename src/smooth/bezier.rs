@@ -27,7 +27,8 @@
 //!   straight chord. After `max_rounds` refits a curve that still collides is abandoned and the
 //!   waypoint polyline returned with status `Polyline`.
 use crate::error::Result;
-use crate::grid::{line_of_sight, OccupancyGrid};
+use crate::grid::clearance::SegmentTest;
+use crate::grid::OccupancyGrid;
 use crate::invalid;
 use crate::path::metrics::path_length;
 use crate::path::prune_floyd::checked_path;
@@ -53,6 +54,9 @@ pub struct BezierOptions {
     pub corner_cutting: bool,
     /// Most refits before falling back to the polyline (at most `MAX_ROUNDS`).
     pub max_rounds: usize,
+    /// Clearance (cells) the continuous curve must keep from blocked squares and the border;
+    /// 0 checks the samples' chords with `line_of_sight`.
+    pub radius: f64,
 }
 
 impl Default for BezierOptions {
@@ -62,6 +66,7 @@ impl Default for BezierOptions {
             spacing: 0.5,
             corner_cutting: false,
             max_rounds: 30,
+            radius: 0.0,
         }
     }
 }
@@ -99,7 +104,8 @@ pub struct BezierPath {
     pub durations: Vec<f64>,
     pub rounds: usize,
     pub inserted: usize,
-    /// Whether every consecutive pair of `points` passes `line_of_sight`.
+    /// Whether every consecutive pair of `points` passes the segment test (`line_of_sight`, or
+    /// with a radius clearance >= radius + the chord's deviation bound).
     pub collision_free: bool,
     pub length: f64,
     /// Upper bound (cells) on the distance from the continuous curve to `points`: the largest
@@ -238,9 +244,10 @@ fn check_spacing(spacing: f64, length: f64, joints: usize) -> Result<()> {
     ))
 }
 
-fn clear(grid: &OccupancyGrid, pts: &[[f64; 3]], corner_cutting: bool) -> bool {
+/// Whether every chord of `pts` passes `test` keeping `deviation` beyond the radius.
+fn clear(grid: &OccupancyGrid, pts: &[[f64; 3]], test: SegmentTest, deviation: f64) -> bool {
     pts.windows(2)
-        .all(|w| line_of_sight(grid, w[0], w[1], corner_cutting))
+        .all(|w| test.passes(grid, w[0], w[1], deviation))
 }
 
 /// Smooths `waypoints` (cell units, z = 0 on 2D grids) into a C1 piecewise Bezier curve whose
@@ -282,15 +289,15 @@ pub fn bezier(
             opts.spacing
         ));
     }
+    let test = SegmentTest::new(opts.radius, opts.corner_cutting)?;
     let mut joints = checked_path(grid, "waypoints", waypoints)?;
     joints.dedup();
     let polyline = joints.clone();
-    let cc = opts.corner_cutting;
     if joints.len() == 1 {
         return Ok(BezierPath {
             status: BezierStatus::Smooth,
             points: joints.clone(),
-            collision_free: clear(grid, &[joints[0], joints[0]], cc),
+            collision_free: clear(grid, &[joints[0], joints[0]], test, 0.0),
             joints,
             controls: Vec::new(),
             durations: Vec::new(),
@@ -308,7 +315,11 @@ pub fn bezier(
         let (controls, durations) = pieces(&joints, &tension, opts.degree);
         let (samples, deviations): (Vec<Vec<[f64; 3]>>, Vec<f64>) =
             controls.iter().map(|c| sample(c, opts.spacing)).unzip();
-        let bad: Vec<bool> = samples.iter().map(|s| !clear(grid, s, cc)).collect();
+        let bad: Vec<bool> = samples
+            .iter()
+            .zip(&deviations)
+            .map(|(s, &dev)| !clear(grid, s, test, dev))
+            .collect();
         if !bad.contains(&true) {
             let mut points = samples[0].clone();
             for s in &samples[1..] {
@@ -375,7 +386,7 @@ pub fn bezier(
     }
     Ok(BezierPath {
         status: BezierStatus::Polyline,
-        collision_free: clear(grid, &polyline, cc),
+        collision_free: clear(grid, &polyline, test, 0.0),
         length: path_length(&polyline),
         points: polyline.clone(),
         joints: polyline,
@@ -390,6 +401,8 @@ pub fn bezier(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::clearance::path_clearance;
+    use crate::grid::line_of_sight;
     use proptest::prelude::*;
 
     fn derivative_at(ctrl: &[[f64; 3]], d: f64, end: bool) -> Vector3<f64> {
@@ -573,6 +586,102 @@ mod tests {
                 worst <= s.max_chord_deviation + 1e-9,
                 "{} > {}", worst, s.max_chord_deviation
             );
+        }
+    }
+
+    #[test]
+    fn a_radius_keeps_the_curve_off_a_corner() {
+        // An L around a block: the curve through the corner waypoint cuts toward the block, and
+        // with radius 1.49 it must stay 1.49 cells away along its whole length, not only at its
+        // samples.
+        let mut flags = vec![false; 20 * 20];
+        for x in 4..10 {
+            for y in 4..10 {
+                flags[x * 20 + y] = true;
+            }
+        }
+        let grid = OccupancyGrid::from_blocked(&[20, 20], flags).unwrap();
+        let w = [[2.0, 2.0, 0.0], [2.0, 12.0, 0.0], [12.0, 12.0, 0.0]];
+        assert_eq!(path_clearance(&grid, &w).unwrap(), 1.5);
+        let o = BezierOptions {
+            radius: 1.49,
+            ..Default::default()
+        };
+        let s = bezier(&grid, &w, &o).unwrap();
+        assert!(
+            s.collision_free && s.status == BezierStatus::Repaired,
+            "{:?}",
+            s.status
+        );
+        for ctrl in &s.controls {
+            for j in 0..=400 {
+                let p = evaluate(ctrl, j as f64 / 400.0);
+                assert!(path_clearance(&grid, &[p]).unwrap() >= 1.49 - 1e-9, "{p:?}");
+            }
+        }
+        let plain = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+        assert_eq!(plain.status, BezierStatus::Smooth);
+        let pc = path_clearance(&grid, &plain.points).unwrap();
+        assert!(pc < 1.49, "{pc}");
+        let zero = BezierOptions {
+            radius: 0.0,
+            ..Default::default()
+        };
+        assert_eq!(bezier(&grid, &w, &zero).unwrap(), plain);
+        for r in [-1.0, f64::NAN, f64::INFINITY] {
+            let e = bezier(&grid, &w, &BezierOptions { radius: r, ..o }).unwrap_err();
+            assert!(e.to_string().starts_with("radius:"), "{e}");
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Property: with a radius, the continuous curve (every piece evaluated 8 times denser
+        /// than its samples) keeps it whenever the fit is accepted, and a fallback is the input
+        /// polyline, which keeps it too, in 2D and 3D.
+        #[test]
+        fn with_a_radius_the_continuous_curve_keeps_it(
+            seed in any::<u64>(),
+            density in 0u64..8,
+            radius in 0.1f64..2.0,
+            three_d in any::<bool>(),
+            degree in 3usize..6,
+            spacing in 0.3f64..1.5,
+        ) {
+            let mut x = seed | 1;
+            let mut rnd = move || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x
+            };
+            let shape: Vec<usize> = if three_d { vec![12, 12, 8] } else { vec![20, 18] };
+            let n: usize = shape.iter().product();
+            let flags: Vec<bool> = (0..n).map(|_| rnd() % 100 < density).collect();
+            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let test = SegmentTest::new(radius, false).unwrap();
+            let mut w: Vec<[f64; 3]> = vec![];
+            for _ in 0..30 {
+                let c = [0, 1, 2].map(|k| (rnd() % g.dims()[k] as u64) as f64);
+                let ok = path_clearance(&g, &[c]).unwrap() >= radius
+                    && w.last().is_none_or(|&p| p != c && test.passes(&g, p, c, 0.0));
+                if ok {
+                    w.push(c);
+                }
+            }
+            prop_assume!(w.len() >= 2);
+            let o = BezierOptions { degree, spacing, radius, ..Default::default() };
+            let s = bezier(&g, &w, &o).unwrap();
+            prop_assert!(s.collision_free);
+            prop_assert!(path_clearance(&g, &s.points).unwrap() >= radius - 1e-9);
+            for ctrl in &s.controls {
+                let m = 8 * ((path_length(ctrl) / spacing).ceil() as usize).max(1);
+                for j in 0..=m {
+                    let p = evaluate(ctrl, j as f64 / m as f64);
+                    let c = path_clearance(&g, &[p]).unwrap();
+                    prop_assert!(c >= radius - 1e-9, "curve point {:?}: {} < {}", p, c, radius);
+                }
+            }
         }
     }
 

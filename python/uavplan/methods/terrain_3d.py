@@ -334,7 +334,9 @@ class BezierResult:
     start). ``outcome``: ``"smooth"`` (first fit clear), ``"repaired"``, or ``"polyline"``
     (fallback). ``collision_free`` tells whether consecutive ``points`` pass ``line_of_sight``:
     the samples and the segments between them are checked, not the curve itself, which lies
-    within ``max_chord_deviation`` (cells) of those segments."""
+    within ``max_chord_deviation`` (cells) of those segments; with ``radius > 0`` it tells
+    whether each of those segments keeps ``radius`` plus its piece's deviation bound, which
+    makes the curve itself keep ``radius``."""
 
     outcome: str
     points: np.ndarray = field(repr=False)
@@ -360,6 +362,7 @@ def bezier(
     spacing: float = 0.5,
     corner_cutting: bool = False,
     max_rounds: int = 30,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> BezierResult:
@@ -373,7 +376,12 @@ def bezier(
     piece has its joints' tensions halved twice, then its chord's midpoint inserted as a joint,
     and the curve is refitted, up to ``max_rounds`` (at most 1000) times; after that the waypoint polyline is
     returned with ``outcome="polyline"``. Works on 2D and 3D grids (``degree`` 3 to 12).
-    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
+    With ``radius > 0`` (cells) a fit is accepted only if every chord between samples has exact
+    clearance >= ``radius`` plus its piece's deviation bound, so the continuous curve itself keeps
+    ``radius`` from the blocked squares (cubes) and the border (:func:`uavplan.clearance`); the
+    waypoints should keep it too (plan them with ``radius``), since the fallback is their
+    polyline, and ``corner_cutting`` is then moot. ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar`."""
     raw = _core.bezier(
         _grid(grid, threshold, unknown),
         as_points("waypoints", waypoints),
@@ -381,6 +389,7 @@ def bezier(
         spacing=real("spacing", spacing),
         corner_cutting=flag("corner_cutting", corner_cutting),
         max_rounds=integer("max_rounds", max_rounds, 0),
+        radius=real("radius", radius),
     )
     outcome, points, joints, controls, durations, rounds, inserted, clear, length, deviation = raw
     return BezierResult(
