@@ -13,13 +13,22 @@
 //! the wall-clock `time_limit_s`; `RrtOutcome::stopped_by` says which. Without a time limit a
 //! seeded run is the same on every machine.
 //!
+//! With `radius` r > 0 every segment the tree accepts (extensions, goal connections, RRT*
+//! choose-parent and rewiring) has exact clearance >= r (`SegmentTest`; the corner rule is
+//! then replaced, so `corner_cutting` must be false as for the grid planners), and a new vertex
+//! is first tested on its own (clearance >= r, a cheap rejection); the start and the goal must
+//! keep r too. The returned path is made of tree edges, so it keeps r along its whole polyline.
+//! Radius 0 is `line_of_sight` under the corner rule, exactly as without it.
+//!
 //! Search return rate counts: every candidate vertex tested (each extension's new point and
 //! each goal connection) is `examined`; each that passed the collision check and joined the
 //! tree is `accepted`.
 use crate::error::Result;
-use crate::grid::{line_of_sight, OccupancyGrid};
+use crate::grid::clearance::SegmentTest;
+use crate::grid::OccupancyGrid;
 use crate::invalid;
 use crate::rng::Rng;
+use crate::search::radius::{check_clear_cell, check_radius};
 use crate::search::{check_time_limit, SearchStatus, StopReason};
 use std::time::Instant;
 
@@ -49,6 +58,9 @@ pub struct RrtOptions {
     pub corner_cutting: bool,
     /// RRT* radius multiplier (OMPL's default 1.1; must exceed 1 for the optimality guarantee).
     pub rewire_factor: f64,
+    /// Clearance (cells) every accepted segment keeps from blocked cubes and the border; 0 is
+    /// `line_of_sight`.
+    pub radius: f64,
 }
 
 impl Default for RrtOptions {
@@ -62,6 +74,7 @@ impl Default for RrtOptions {
             seed: 0,
             corner_cutting: false,
             rewire_factor: 1.1,
+            radius: 0.0,
         }
     }
 }
@@ -93,7 +106,7 @@ impl RrtOptions {
                 self.rewire_factor
             ));
         }
-        Ok(())
+        check_radius(self.radius, self.corner_cutting)
     }
 }
 
@@ -137,8 +150,8 @@ pub fn rrt(
 ) -> Result<RrtOutcome> {
     let clock = Instant::now();
     opts.validate()?;
-    let s = grid.free_cell("start", start)?.map(|v| v as f64);
-    let g = grid.free_cell("goal", goal)?.map(|v| v as f64);
+    let s = check_clear_cell(grid, "start", start, opts.radius)?.map(|v| v as f64);
+    let g = check_clear_cell(grid, "goal", goal, opts.radius)?.map(|v| v as f64);
     let three = grid.ndim() == 3;
     let dims = grid.dims();
     let hi: [f64; 3] = std::array::from_fn(|k| (dims[k] - 1) as f64);
@@ -172,7 +185,9 @@ pub fn rrt(
     index.insert(s, 0);
     let gamma = star_gamma(grid, opts.rewire_factor);
     let d = if three { 3.0 } else { 2.0 };
-    let sees = |a: [f64; 3], b: [f64; 3]| line_of_sight(grid, a, b, opts.corner_cutting);
+    let test = SegmentTest::new(opts.radius, opts.corner_cutting)?;
+    let sees = |a: [f64; 3], b: [f64; 3]| test.passes(grid, a, b, 0.0);
+    let roomy = |p: [f64; 3]| opts.radius == 0.0 || test.passes(grid, p, p, 0.0);
     let (mut examined, mut accepted, mut samples) = (0u64, 0u64, 0u64);
     let mut goal_links: Vec<u32> = Vec::new();
     let mut near = Vec::new();
@@ -197,7 +212,7 @@ pub fn rrt(
             continue;
         }
         examined += 1;
-        if !sees(from, new) {
+        if !roomy(new) || !sees(from, new) {
             continue;
         }
         accepted += 1;
@@ -453,6 +468,8 @@ impl PointIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::clearance::path_clearance;
+    use crate::grid::line_of_sight;
 
     fn wall_grid() -> OccupancyGrid {
         // 30 x 30 x 10 with a wall at x = 15 leaving a gap for y >= 24.
@@ -608,5 +625,60 @@ mod tests {
             (same.status, same.path.len(), same.cost, same.stopped_by),
             (SearchStatus::Found, 1, 0.0, StopReason::Goal)
         );
+    }
+
+    #[test]
+    fn a_radius_keeps_every_tree_edge_clear_and_zero_changes_nothing() {
+        let grid = wall_grid();
+        for variant in [RrtVariant::Rrt, RrtVariant::RrtStar] {
+            let o = RrtOptions {
+                variant,
+                step: 4.0,
+                max_samples: 3000,
+                seed: 5,
+                ..Default::default()
+            };
+            let zero = rrt(
+                &grid,
+                &[2, 2, 5],
+                &[28, 2, 5],
+                &RrtOptions { radius: 0.0, ..o },
+            );
+            assert_eq!(
+                zero.unwrap().path,
+                rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o).unwrap().path
+            );
+            let r = RrtOptions { radius: 1.5, ..o };
+            let out = rrt(&grid, &[2, 3, 5], &[28, 3, 5], &r).unwrap();
+            assert_eq!(out.status, SearchStatus::Found);
+            let c = path_clearance(&grid, &out.path).unwrap();
+            assert!(c >= 1.5 - 1e-9, "{c}");
+            // The gap is y in [23.5, 29.5]: with radius 1.5 the path passes at y >= 25.
+            assert!(out.path.iter().any(|p| p[1] >= 25.0 - 1e-9));
+        }
+    }
+
+    #[test]
+    fn radius_errors_name_the_argument() {
+        let grid = wall_grid();
+        let o = RrtOptions {
+            radius: 1.5,
+            ..Default::default()
+        };
+        let msg =
+            |s: &[i64], g: &[i64], o: &RrtOptions| rrt(&grid, s, g, o).unwrap_err().to_string();
+        assert!(msg(&[0, 5, 5], &[28, 5, 5], &o)
+            .starts_with("start: cell (0, 5, 5) is closer than radius 1.5"));
+        assert!(msg(&[2, 5, 5], &[14, 5, 5], &o).starts_with("goal:"));
+        for r in [-0.5, f64::NAN] {
+            assert!(
+                msg(&[2, 5, 5], &[28, 5, 5], &RrtOptions { radius: r, ..o }).starts_with("radius:")
+            );
+        }
+        let cc = RrtOptions {
+            corner_cutting: true,
+            ..o
+        };
+        assert!(msg(&[2, 5, 5], &[28, 5, 5], &cc).contains("corner_cutting=False"));
     }
 }

@@ -16,7 +16,7 @@
 use super::astar::{astar, SearchOptions, SearchOutcome};
 use super::workspace::{Workspace, WorkspacePool};
 use crate::error::Result;
-use crate::grid::clearance::{inflate_to_squares, path_clearance};
+use crate::grid::clearance::{inflate_to_squares, path_clearance, segment_clearance, TOLERANCE};
 use crate::grid::OccupancyGrid;
 use crate::invalid;
 use rayon::prelude::*;
@@ -28,21 +28,58 @@ pub struct RadiusGrid<'g> {
     radius: f64,
 }
 
+/// Validates `radius` (finite, >= 0) and the corner rule (radius > 0 needs no corner cutting,
+/// which the theorem above relies on); the errors name `radius`. Shared by every planner that
+/// takes a radius, so they accept and refuse the same values.
+pub fn check_radius(radius: f64, corner_cutting: bool) -> Result<()> {
+    if !radius.is_finite() || radius < 0.0 {
+        return Err(invalid!(
+            "radius: must be a finite number >= 0 (cells), got {radius}"
+        ));
+    }
+    if radius > 0.0 && corner_cutting {
+        return Err(invalid!(
+            "radius: needs corner_cutting=False (the clearance guarantee holds for moves \
+             whose bounding box is free), got corner_cutting=True with radius {radius}"
+        ));
+    }
+    Ok(())
+}
+
+/// The error for an end point `p` named `what` whose clearance `clear` is below `radius`.
+fn too_close(what: &str, p: &[i64], clear: f64, radius: f64) -> crate::CoreError {
+    let cell: Vec<String> = p.iter().map(i64::to_string).collect();
+    invalid!(
+        "{what}: cell ({}) is closer than radius {radius} to an obstacle or the grid's border \
+         (its clearance is {clear:.4}); pick a cell with clearance >= radius or a smaller radius",
+        cell.join(", ")
+    )
+}
+
+/// Checks an end point named `what` without an inflation (planners in continuous space): a
+/// free cell of `grid` whose centre has exact clearance >= `radius` (up to `TOLERANCE`).
+/// Returns the cell.
+pub fn check_clear_cell(
+    grid: &OccupancyGrid,
+    what: &str,
+    p: &[i64],
+    radius: f64,
+) -> Result<[usize; 3]> {
+    let q = grid.free_cell(what, p)?;
+    if radius > 0.0 {
+        let c = q.map(|v| v as f64);
+        let clear = segment_clearance(grid, c, c, radius);
+        if clear < radius - TOLERANCE {
+            return Err(too_close(what, p, clear, radius));
+        }
+    }
+    Ok(q)
+}
+
 impl<'g> RadiusGrid<'g> {
-    /// Validates `radius` (finite, >= 0) and the corner rule (radius > 0 needs no corner
-    /// cutting, which the theorem above relies on) and inflates once.
+    /// Validates `radius` and the corner rule (`check_radius`) and inflates once.
     pub fn new(grid: &'g OccupancyGrid, radius: f64, corner_cutting: bool) -> Result<Self> {
-        if !radius.is_finite() || radius < 0.0 {
-            return Err(invalid!(
-                "radius: must be a finite number >= 0 (cells), got {radius}"
-            ));
-        }
-        if radius > 0.0 && corner_cutting {
-            return Err(invalid!(
-                "radius: needs corner_cutting=False (the clearance guarantee holds for moves \
-                 whose bounding box is free), got corner_cutting=True with radius {radius}"
-            ));
-        }
+        check_radius(radius, corner_cutting)?;
         let inflated = (radius > 0.0)
             .then(|| inflate_to_squares(grid, radius))
             .transpose()?;
@@ -64,14 +101,7 @@ impl<'g> RadiusGrid<'g> {
         let q = self.grid.free_cell(what, p)?;
         if self.planning().is_blocked(q.map(|v| v as i64)) {
             let clear = path_clearance(self.grid, &[q.map(|v| v as f64)])?;
-            let cell: Vec<String> = p.iter().map(i64::to_string).collect();
-            return Err(invalid!(
-                "{what}: cell ({}) is closer than radius {} to an obstacle or the grid's border \
-                 (its clearance is {clear:.4}); pick a cell with clearance >= radius or a \
-                 smaller radius",
-                cell.join(", "),
-                self.radius
-            ));
+            return Err(too_close(what, p, clear, self.radius));
         }
         Ok(())
     }
@@ -139,6 +169,36 @@ mod tests {
         let out = rg.astar(&[1, 1], &[7, 7], &opts, &mut ws).unwrap();
         assert_eq!(out.status, SearchStatus::Found);
         assert!(path_clearance(&g, &cells_to_points(&out.path)).unwrap() >= 1.5);
+        // The check without an inflation agrees with the inflation's and says the same.
+        for p in [[4, 5], [1, 1], [0, 3], [2, 4], [6, 6]] {
+            let by_grid = rg.check("start", &p).map_err(|e| e.to_string());
+            let exact = check_clear_cell(&g, "start", &p, 1.5)
+                .map(|_| ())
+                .map_err(|e| e.to_string());
+            assert_eq!(by_grid, exact, "{p:?}");
+        }
+        assert!(check_clear_cell(&g, "goal", &[4, 4], 0.0).is_err());
+        assert!(check_clear_cell(&g, "goal", &[0, 0], 0.0).is_ok());
+    }
+
+    #[test]
+    fn the_adaptive_weighting_keeps_the_radius() {
+        use crate::search::Weighting;
+        let g = grid2(20, &[[8, 8], [8, 9], [9, 8], [12, 3], [3, 12]]);
+        let rg = RadiusGrid::new(&g, 1.2, false).unwrap();
+        let opts = SearchOptions {
+            weighting: Weighting::Adaptive {
+                w_max: 2.0,
+                w_min: 1.0,
+                max_iterations: 1_000_000,
+            },
+            ..SearchOptions::default()
+        };
+        let out = rg
+            .astar(&[2, 2], &[17, 17], &opts, &mut Workspace::default())
+            .unwrap();
+        assert_eq!(out.status, SearchStatus::Found);
+        assert!(path_clearance(&g, &cells_to_points(&out.path)).unwrap() >= 1.2 - 1e-9);
     }
 
     proptest! {

@@ -22,6 +22,11 @@
 //! with ε = 0.1: the inverse of the detour a move adds to the remaining straight-line distance
 //! (0 for a move straight at the goal), which is scale-free.
 //!
+//! With `radius` r > 0 the ants walk on the exact inflation `I_r` (`search::RadiusGrid`)
+//! without corner cutting, so every move, and so the returned path, keeps Euclidean distance
+//! >= r from the blocked cubes and the border (the theorem at `search::radius`); the start and
+//! the goal must keep r. Radius 0 walks on the grid itself, exactly as without it.
+//!
 //! Search return rate counts: at every step an ant examines each of its cell's 8 or 26
 //! neighbours (`examined`); the legal ones are `feasible`, and those of them it has not visited
 //! are `accepted` (its candidates).
@@ -30,6 +35,7 @@ use crate::grid::OccupancyGrid;
 use crate::invalid;
 use crate::rng::Rng;
 use crate::search::neighborhood::{moves, MoveSet};
+use crate::search::RadiusGrid;
 use crate::search::{check_time_limit, SearchStatus, StopReason};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -66,6 +72,9 @@ pub struct AcoOptions {
     pub time_limit_s: Option<f64>,
     pub seed: u64,
     pub corner_cutting: bool,
+    /// Clearance (cells) of every move from blocked cubes and the border (needs
+    /// `corner_cutting = false`); 0 walks on the grid itself.
+    pub radius: f64,
 }
 
 impl Default for AcoOptions {
@@ -82,6 +91,7 @@ impl Default for AcoOptions {
             time_limit_s: None,
             seed: 0,
             corner_cutting: false,
+            radius: 0.0,
         }
     }
 }
@@ -342,6 +352,10 @@ pub fn aco(
 ) -> Result<AcoOutcome> {
     let clock = Instant::now();
     opts.validate()?;
+    let rg = RadiusGrid::new(grid, opts.radius, opts.corner_cutting)?;
+    rg.check("start", start)?;
+    rg.check("goal", goal)?;
+    let grid = rg.planning();
     let s = grid.free_cell("start", start)?;
     let g = grid.free_cell("goal", goal)?;
     let mv = moves(grid, opts.corner_cutting);
@@ -554,5 +568,45 @@ mod tests {
             let ratio = p.tau(1) / p.tau(2);
             assert!((ratio - eager_a / eager_b).abs() <= 1e-9 * ratio, "{i}");
         }
+    }
+
+    #[test]
+    fn a_radius_walks_on_the_exact_inflation() {
+        use crate::grid::clearance::path_clearance;
+        let grid = box_grid();
+        let o = AcoOptions {
+            ants: 8,
+            iterations: 10,
+            seed: 5,
+            ..Default::default()
+        };
+        let zero = aco(
+            &grid,
+            &[1, 1, 2],
+            &[18, 18, 3],
+            &AcoOptions { radius: 0.0, ..o },
+        )
+        .unwrap();
+        let plain = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o).unwrap();
+        assert_eq!((zero.path, zero.examined), (plain.path, plain.examined));
+        let r = AcoOptions { radius: 1.5, ..o };
+        let a = aco(&grid, &[1, 1, 2], &[18, 18, 3], &r).unwrap();
+        assert_eq!(a.status, SearchStatus::Found);
+        let pts: Vec<[f64; 3]> = a.path.iter().map(|c| c.map(|v| v as f64)).collect();
+        let c = path_clearance(&grid, &pts).unwrap();
+        assert!(c >= 1.5 - 1e-9, "{c}");
+        let msg =
+            |s: &[i64], o: &AcoOptions| aco(&grid, s, &[18, 18, 3], o).unwrap_err().to_string();
+        assert!(msg(&[0, 1, 2], &r).starts_with("start: cell (0, 1, 2) is closer than radius 1.5"));
+        assert!(msg(&[1, 1, 2], &AcoOptions { radius: -1.0, ..o }).starts_with("radius:"));
+        let cc = AcoOptions {
+            corner_cutting: true,
+            ..r
+        };
+        assert!(msg(&[1, 1, 2], &cc).contains("corner_cutting=False"));
+        let e = aco(&grid, &[1, 1, 2], &[18, 18, 0], &r)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("goal:"), "{e}");
     }
 }
