@@ -159,6 +159,7 @@ def rrt(
     seed: int = 0,
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
+    radius: float = 0.0,
 ) -> tuple[str, npt.NDArray[np.float64], float, int, int, int, int, float, int, int, str]: ...
 # (status, path, cost, (iterations, best_iteration, walks, arrivals, steps),
 #  (examined, feasible, accepted), elapsed_s, seed, memory_bytes, stopped_by "budget" | "time_limit")
@@ -178,6 +179,7 @@ def aco(
     time_limit_s: Optional[float] = None,
     seed: int = 0,
     corner_cutting: bool = False,
+    radius: float = 0.0,
 ) -> tuple[
     str, npt.NDArray[np.int64], float, tuple[int, int, int, int, int], tuple[int, int, int], float, int, int, str
 ]: ...

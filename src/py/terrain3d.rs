@@ -73,7 +73,8 @@ pub fn paper_terrain_points(size: usize) -> PyResult<PointLists> {
 /// accepted, elapsed_s, seed, memory_bytes, stopped_by).
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, variant="rrt", step=20.0, goal_bias=0.05,
-    max_samples=200_000, time_limit_s=None, seed=0, corner_cutting=false, rewire_factor=1.1))]
+    max_samples=200_000, time_limit_s=None, seed=0, corner_cutting=false, rewire_factor=1.1,
+    radius=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn rrt<'py>(
     py: Python<'py>,
@@ -88,6 +89,7 @@ pub fn rrt<'py>(
     seed: u64,
     corner_cutting: bool,
     rewire_factor: f64,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let variant = match variant {
         "rrt" => RrtVariant::Rrt,
@@ -109,6 +111,7 @@ pub fn rrt<'py>(
         seed,
         corner_cutting,
         rewire_factor,
+        radius,
     };
     let grid = &*g.get().grid;
     let o = py.detach(|| sampling::rrt(grid, &s, &t, &opts))?;
@@ -133,7 +136,8 @@ pub fn rrt<'py>(
 /// memory_bytes, stopped_by).
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, ants=20, iterations=50, alpha=1.0, beta=2.0, rho=0.1,
-    q=1.0, visibility="detour", max_steps=None, time_limit_s=None, seed=0, corner_cutting=false))]
+    q=1.0, visibility="detour", max_steps=None, time_limit_s=None, seed=0, corner_cutting=false,
+    radius=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn aco<'py>(
     py: Python<'py>,
@@ -151,6 +155,7 @@ pub fn aco<'py>(
     time_limit_s: Option<f64>,
     seed: u64,
     corner_cutting: bool,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let visibility = match visibility {
         "detour" => Visibility::Detour,
@@ -175,6 +180,7 @@ pub fn aco<'py>(
         time_limit_s,
         seed,
         corner_cutting,
+        radius,
     };
     let grid = &*g.get().grid;
     let o = py.detach(|| swarm::aco(grid, &s, &t, &opts))?;

@@ -19,7 +19,13 @@ the search; the rate is accepted / examined.
 - ACO: at every step an ant examines its cell's 26 neighbours; the legal ones it has not visited
   are accepted (its candidates).
 - RRT: every extension examines its new point (and each goal connection the goal); it is
-  accepted when the segment from the tree passes ``line_of_sight`` and the point joins the tree.
+  accepted when the segment from the tree passes ``line_of_sight`` (with ``radius``: keeps it)
+  and the point joins the tree.
+
+``radius`` (cells) is the guarantee of :func:`uavplan.astar` for every planner and stage here:
+A* and ACO run on the exact inflation without corner cutting, RRT tests every segment's exact
+clearance, the pruning keeps it, and the Bezier fit is accepted only if every chord keeps it
+plus its piece's deviation bound, so the continuous curve does too.
 """
 from __future__ import annotations
 
@@ -86,13 +92,16 @@ def astar_adaptive(
     beta: int = DEFAULT_BETA,
     heuristic: str = "euclidean",
     corner_cutting: bool = False,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> PlanResult:
     """The paper's improved 3D A*: f = g + w h with w = w_max - (w_max - w_min) alpha / beta,
     alpha the expansions so far; ``beta`` is also the search budget (status
     ``"budget_exhausted"`` when reached). Euclidean h and 26-connectivity as in the paper.
-    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
+    ``radius``, ``threshold`` and ``unknown`` as for :func:`uavplan.astar` (with ``radius > 0``
+    the search runs on the exact inflation without corner cutting, and the path keeps
+    ``radius`` along every segment)."""
     raw = _core.search(
         _grid(grid, threshold, unknown),
         start,
@@ -103,6 +112,7 @@ def astar_adaptive(
         w_min=real("w_min", w_min),
         max_iterations=integer("beta", beta, 1),
         corner_cutting=flag("corner_cutting", corner_cutting),
+        radius=real("radius", radius),
     )
     return PlanResult._from_core(raw)
 
@@ -162,13 +172,18 @@ def rrt(
     seed: int = 0,
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> TreeResult:
     """RRT (``variant="rrt"``, LaValle 1998: stops at the first connection) or RRT*
     (``"rrt_star"``, Karaman & Frazzoli 2011: choose-parent and rewiring within
     ``min(step, gamma (ln n / n)^(1/d))``, OMPL's gamma with ``rewire_factor``, runs the whole
-    budget) in the grid's continuous box. Every segment is checked with ``line_of_sight``.
+    budget) in the grid's continuous box. Every segment is checked with ``line_of_sight``; with
+    ``radius > 0`` (cells) every segment the tree accepts (extensions, goal connections, RRT*
+    rewiring) must instead keep exact clearance >= ``radius`` from the blocked cubes and the
+    border (:func:`uavplan.clearance`), and so does the returned path; it needs
+    ``corner_cutting=False``, and a start or goal closer than ``radius`` is a ValueError.
 
     Defaults: goal bias 0.05 (OMPL's), ``step`` 4% of the longest side (20 cells on the paper's
     500^3 maps). ``seed`` (0 to 2^64 - 1) fixes the run; it is recorded in the result. The run
@@ -192,6 +207,7 @@ def rrt(
         seed=integer("seed", seed, 0, _SEED_LIMIT),
         corner_cutting=flag("corner_cutting", corner_cutting),
         rewire_factor=real("rewire_factor", rewire_factor),
+        radius=real("radius", radius),
     )
     status, path, cost, samples, tree_size, examined, accepted, elapsed, seed_used, memory, stopped_by = raw
     return TreeResult(
@@ -267,6 +283,7 @@ def aco(
     time_limit_s: float | None = None,
     seed: int = 0,
     corner_cutting: bool = False,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> ColonyResult:
@@ -280,7 +297,9 @@ def aco(
     of ``seed``, so results do not depend on the thread count. The run stops after
     ``iterations``, so a seed gives the same result on every machine; a ``time_limit_s``
     (seconds) adds a wall-clock stop (``stopped_by`` says which one ended the run).
-    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
+    ``radius``, ``threshold`` and ``unknown`` as for :func:`uavplan.astar`: with ``radius > 0``
+    the ants walk on the exact inflation without corner cutting, so every move keeps
+    ``radius``."""
     raw = _core.aco(
         _grid(grid, threshold, unknown),
         start,
@@ -296,6 +315,7 @@ def aco(
         time_limit_s=None if time_limit_s is None else real("time_limit_s", time_limit_s),
         seed=integer("seed", seed, 0, _SEED_LIMIT),
         corner_cutting=flag("corner_cutting", corner_cutting),
+        radius=real("radius", radius),
     )
     (status, path, cost, (its, best_it, walks, arrivals, steps), (examined, feasible, accepted), elapsed, seed_used, memory,
      stopped_by) = raw
@@ -452,10 +472,12 @@ def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options:
         return r, r.path.astype(np.float64), r.accepted, r.examined, r.steps, r.memory_bytes, r.seed
 
 
-def _smooth(g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, spacing: float, corner_cutting: bool):
+def _smooth(
+    g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, spacing: float, corner_cutting: bool, radius: float
+):
     if not smooth or len(waypoints) == 0:
         return waypoints, "off"
-    b = bezier(g, waypoints, degree=degree, spacing=spacing, corner_cutting=corner_cutting)
+    b = bezier(g, waypoints, degree=degree, spacing=spacing, corner_cutting=corner_cutting, radius=radius)
     return b.points, b.outcome
 
 
@@ -470,6 +492,7 @@ def plan_3d(
     smooth: bool = True,
     degree: int = 3,
     spacing: float = 0.5,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -477,18 +500,25 @@ def plan_3d(
     """Plans ``start -> goal`` with ``method`` ("astar": :func:`astar_adaptive`, "rrt":
     :func:`rrt`, "aco": :func:`aco`; ``options`` go to that planner), then prunes the path with
     ``prune_floyd`` and smooths it with :func:`bezier` (``degree``, ``spacing``). ``seed`` is
-    passed to RRT and ACO. Works on 2D and 3D grids. ``threshold`` and ``unknown`` as for
-    :func:`uavplan.astar` (the grid is converted once for every stage)."""
+    passed to RRT and ACO. ``radius`` (cells) goes to the planner, the pruning and the
+    smoothing: with ``radius > 0`` the raw path, the waypoints and the final path (the continuous
+    Bezier curve too) keep Euclidean distance >= ``radius`` from the blocked squares (cubes) and
+    the border (:func:`uavplan.clearance`); it needs ``corner_cutting=False``, and a start or
+    goal closer than ``radius`` is a ValueError. Works on 2D and 3D grids. ``threshold`` and
+    ``unknown`` as for :func:`uavplan.astar` (the grid is converted once for every stage)."""
     g = _grid(grid, threshold, unknown)
     prune, smooth = flag("prune", prune), flag("smooth", smooth)
+    radius = real("radius", radius)
     corner_cutting = bool(options.get("corner_cutting", False))
-    result, raw, accepted, examined, work, memory, used_seed = _run_planner(g, start, goal, method, seed, options)
+    result, raw, accepted, examined, work, memory, used_seed = _run_planner(
+        g, start, goal, method, seed, {**options, "radius": radius}
+    )
     clock = time.perf_counter()
     if len(raw) and prune:
-        waypoints = prune_floyd(g, raw, corner_cutting=corner_cutting)
+        waypoints = prune_floyd(g, raw, corner_cutting=corner_cutting, radius=radius)
     else:
         waypoints = raw
-    path, smoothing = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting)
+    path, smoothing = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting, radius)
     post = time.perf_counter() - clock
     found = len(raw) > 0
     return Plan3D(
@@ -543,6 +573,7 @@ def mission_3d(
     smooth: bool = True,
     degree: int = 3,
     spacing: float = 0.5,
+    radius: float = 0.0,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -552,16 +583,18 @@ def mission_3d(
     each leg on its own so that every mission waypoint stays a joint, stitches the legs, and
     smooths the whole route with one :func:`bezier` curve, which interpolates its joints and so
     passes through every mission waypoint, with a continuous tangent there too. A leg that fails
-    makes the mission's status that leg's status and leaves ``path`` empty. Works in 2D too.
-    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
+    makes the mission's status that leg's status and leaves ``path`` empty. ``radius`` as for
+    :func:`plan_3d`: every leg and the smoothed route keep it (every mission waypoint must keep
+    it too). Works in 2D too. ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     g = _grid(grid, threshold, unknown)
     seed = integer("seed", seed, 0, _SEED_LIMIT)
+    radius = real("radius", radius)
     points = [tuple(p) for p in waypoints]
     if len(points) < 2:
         raise ValueError(f"waypoints: a mission needs at least 2 points (start and destination), got {len(points)}")
     legs = []
     for i, (a, b) in enumerate(zip(points[:-1], points[1:])):
-        leg = plan_3d(g, a, b, method, seed=(seed + i) % _SEED_LIMIT, smooth=False, **options)
+        leg = plan_3d(g, a, b, method, seed=(seed + i) % _SEED_LIMIT, smooth=False, radius=radius, **options)
         legs.append(leg)
         if not leg.found:
             break
@@ -570,7 +603,7 @@ def mission_3d(
     clock = time.perf_counter()
     if status == "found":
         stitched = np.concatenate([legs[0].waypoints] + [leg.waypoints[1:] for leg in legs[1:]])
-        path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting)
+        path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting, radius)
         length, turning = path_length(path), turning_angle(path)
     else:
         stitched = np.zeros((0, g.ndim))
