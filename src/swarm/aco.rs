@@ -23,9 +23,9 @@
 //! (0 for a move straight at the goal), which is scale-free.
 //!
 //! With `radius` r > 0 the ants walk on the exact inflation `I_r` (`search::RadiusGrid`)
-//! without corner cutting, so every move, and so the returned path, keeps Euclidean distance
-//! >= r from the blocked cubes and the border (the theorem at `search::radius`); the start and
-//! the goal must keep r. Radius 0 walks on the grid itself, exactly as without it.
+//! without corner cutting, so every move, and so the returned path, keeps Euclidean distance of
+//! at least r from the blocked cubes and the border (the theorem at `search::radius`); the start
+//! and the goal must keep r. Radius 0 walks on the grid itself, exactly as without it.
 //!
 //! Search return rate counts: at every step an ant examines each of its cell's 8 or 26
 //! neighbours (`examined`); the legal ones are `feasible`, and those of them it has not visited
