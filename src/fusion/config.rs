@@ -61,6 +61,11 @@ pub struct FusionConfig {
     pub heuristic: Heuristic,
     /// Whether the global search multiplies by the dynamic weight w(n).
     pub dynamic_weight: bool,
+    /// The UAV's radius r (cells, >= 0): the global plan and every flown step keep exact
+    /// clearance >= r from the blocked squares and the grid's outside, and moving obstacles
+    /// count from the UAV's surface (collision: centre distance < r + the disc's radius).
+    /// 0 is a point UAV.
+    pub radius: f64,
 }
 
 impl Default for FusionConfig {
@@ -78,6 +83,7 @@ impl Default for FusionConfig {
             polyline: PolylineOptions::default(),
             heuristic: Heuristic::Euclidean,
             dynamic_weight: true,
+            radius: 0.0,
         }
     }
 }
@@ -132,6 +138,12 @@ impl FusionConfig {
                 MAX_HORIZON_STEPS * dt
             ));
         }
+        if !(self.radius.is_finite() && self.radius >= 0.0) {
+            return Err(invalid!(
+                "radius: must be a finite number >= 0 (cells), got {}",
+                self.radius
+            ));
+        }
         if self.stall_window < 2 {
             return Err(invalid!(
                 "stall_window: must be an integer >= 2, got {}",
@@ -183,7 +195,10 @@ mod tests {
     #[test]
     fn validation_names_the_parameter() {
         type Spoil = fn(&mut FusionConfig);
-        let cases: [(&str, Spoil); 10] = [
+        let cases: [(&str, Spoil); 13] = [
+            ("radius", |c| c.radius = -0.5),
+            ("radius", |c| c.radius = f64::NAN),
+            ("radius", |c| c.radius = f64::INFINITY),
             ("step", |c| c.step = 0.0),
             ("max_iterations", |c| c.max_iterations = Some(0)),
             ("max_iterations", |c| {

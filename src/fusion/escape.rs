@@ -3,8 +3,9 @@
 //! obstacles that rejoins the route beyond them.
 use super::route::Route;
 use super::sim::Sim;
+use crate::grid::clearance::inflate_to_squares;
 use crate::grid::{OccupancyGrid, Point};
-use crate::path::polyline::polyline_optimise;
+use crate::path::polyline::polyline_optimise_radius;
 use crate::search::{astar, SearchOptions, SearchStatus};
 
 impl Sim<'_> {
@@ -13,6 +14,8 @@ impl Sim<'_> {
     /// centre; if that leaves no short way, within radius + obstacle margin). A detour longer
     /// than twice the stretch of route it replaces plus 2 p0 is refused. The detour,
     /// polyline-optimised on that grid when possible, followed by the rest of the route becomes
+    /// (with a UAV radius r > 0 the search runs on that grid's exact inflation by r and the
+    /// polyline keeps clearance r from it; the safety layer checks every step anyway)
     /// the route, and the UAV follows it without the field until it has rejoined the old route
     /// or `2 stall_window` iterations have passed.
     pub(super) fn escape(&mut self, c0: &[Point]) {
@@ -81,8 +84,18 @@ impl Sim<'_> {
         let inflated = OccupancyGrid::from_blocked(&[nx, ny], flags).ok()?;
         let start = [here[0] as i64, here[1] as i64];
         let goal = [there[0] as i64, there[1] as i64];
+        let r = self.cfg.radius;
+        // With a radius: the exact inflation (end cells kept free), so the cell path keeps r.
+        let search_grid = if r > 0.0 {
+            let mut flags = inflate_to_squares(&inflated, r).ok()?.blocked_flags();
+            flags[here[0] * ny + here[1]] = false;
+            flags[there[0] * ny + there[1]] = false;
+            Some(OccupancyGrid::from_blocked(&[nx, ny], flags).ok()?)
+        } else {
+            None
+        };
         let found = astar(
-            &inflated,
+            search_grid.as_ref().unwrap_or(&inflated),
             &start,
             &goal,
             &SearchOptions::default(),
@@ -99,7 +112,7 @@ impl Sim<'_> {
         let mut pts: Vec<[f64; 3]> = vec![[self.q.x, self.q.y, 0.0]];
         pts.extend(found.path.iter().map(|c| [c[0] as f64, c[1] as f64, 0.0]));
         pts.push([rejoin.x, rejoin.y, 0.0]);
-        let detour = polyline_optimise(&inflated, &pts, &self.cfg.polyline)
+        let detour = polyline_optimise_radius(&inflated, &pts, &self.cfg.polyline, r)
             .map(|s| s.third)
             .unwrap_or(pts);
         let mut route: Vec<Point> = detour.iter().map(|p| Point::new(p[0], p[1])).collect();

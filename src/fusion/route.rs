@@ -6,9 +6,9 @@ use super::sim::Sim;
 use crate::error::Result;
 use crate::grid::{OccupancyGrid, Point};
 use crate::invalid;
-use crate::path::polyline::{polyline_optimise, segment_free, PolylineStages};
+use crate::path::polyline::{polyline_optimise_radius, segment_passes, PolylineStages};
 use crate::search::{
-    astar, Neighborhood, SearchOptions, SearchOutcome, SearchStatus, Weighting, Workspace,
+    Neighborhood, RadiusGrid, SearchOptions, SearchOutcome, SearchStatus, Weighting, Workspace,
 };
 
 /// Steps 2 and 3 of Table 4: the global search and the optimised polyline.
@@ -21,7 +21,9 @@ pub struct GlobalPlan {
 
 /// Plans the global path: A* with f = g + w(n)(1 + r/R) h (paper, method 2; the weighting
 /// `DistanceRatio` of the shared search, 8 neighbours, no corner cutting), then the three-stage
-/// polyline optimisation.
+/// polyline optimisation. With `config.radius` r > 0 the search runs on the exact inflation
+/// (`RadiusGrid`: start and goal need clearance >= r, else the error names them) and the
+/// polyline stages keep every segment's exact clearance >= r.
 pub fn plan_global(
     grid: &OccupancyGrid,
     start: &[i64],
@@ -45,14 +47,19 @@ pub fn plan_global(
         max_expansions: None,
         neighborhood: Neighborhood::Full,
     };
-    let search = astar(grid, start, goal, &options, ws)?;
+    let search = RadiusGrid::new(grid, config.radius, false)?.astar(start, goal, &options, ws)?;
     let polyline = if search.status == SearchStatus::Found {
         let pts: Vec<[f64; 3]> = search
             .path
             .iter()
             .map(|p| [p[0] as f64, p[1] as f64, 0.0])
             .collect();
-        Some(polyline_optimise(grid, &pts, &config.polyline)?)
+        Some(polyline_optimise_radius(
+            grid,
+            &pts,
+            &config.polyline,
+            config.radius,
+        )?)
     } else {
         None
     };
@@ -227,7 +234,7 @@ impl Sim<'_> {
         [1.0, 0.75, 0.5, 0.25, 0.0].iter().find_map(|f| {
             let arc = (s_proj + f * l).min(self.route.total());
             let p = self.route.at(arc);
-            segment_free(self.grid, self.q, p).then_some((p, arc))
+            segment_passes(self.grid, self.test, self.q, p).then_some((p, arc))
         })
     }
 }
@@ -250,6 +257,30 @@ mod tests {
             e.starts_with("sample_interval: ") && e.contains("190000000"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_radius_plans_on_the_inflation_and_checks_the_ends() {
+        let g = grid2(12, &[[6, 6]]);
+        let cfg = FusionConfig {
+            radius: 1.5,
+            ..FusionConfig::default()
+        };
+        let mut ws = Workspace::default();
+        let e = plan_global(&g, &[0, 0], &[9, 9], &cfg, &mut ws).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("start: cell (0, 0) is closer than radius 1.5"),
+            "{e}"
+        );
+        let e = plan_global(&g, &[2, 2], &[6, 7], &cfg, &mut ws).unwrap_err();
+        assert!(e.to_string().starts_with("goal:"), "{e}");
+        let plan = plan_global(&g, &[2, 2], &[9, 9], &cfg, &mut ws).unwrap();
+        let stages = plan.polyline.unwrap();
+        for stage in [&stages.first, &stages.second, &stages.third] {
+            let clear = crate::grid::clearance::path_clearance(&g, stage).unwrap();
+            assert!(clear >= 1.5 - 1e-9, "{clear}");
+        }
     }
 
     #[test]

@@ -1,9 +1,11 @@
 //! The safety check every proposed motion passes (Table 4, steps 5 and 6, made collision-free):
-//! line of sight, the margin from every moving disc during the iteration, and a clear future
-//! over the prediction horizon; otherwise a fan of other directions, waiting, or the least bad.
+//! line of sight (with a UAV radius r > 0: exact clearance >= r from the blocked squares and the
+//! border), the margin from every moving disc during the iteration (surface to surface: the
+//! UAV's disc of radius r against the obstacle's), and a clear future over the prediction
+//! horizon; otherwise a fan of other directions, waiting, or the least bad.
 use super::sim::Sim;
 use crate::grid::Point;
-use crate::path::polyline::segment_free;
+use crate::path::polyline::segment_passes;
 use std::f64::consts::PI;
 
 /// A candidate motion of one iteration: points with their time fractions, ending at 1.
@@ -20,8 +22,9 @@ pub(super) enum Choice {
 }
 
 impl Sim<'_> {
-    /// Minimum over the motion and obstacles of the distance to a disc's surface (linear
-    /// motion of both within each piece of the motion); infinite without obstacles.
+    /// Per obstacle, the minimum over the motion of the distance between the UAV's surface
+    /// (radius r) and the disc's (linear motion of both within each piece of the motion);
+    /// infinite without obstacles.
     pub(super) fn separations(
         &self,
         motion: &[(Point, f64)],
@@ -41,15 +44,17 @@ impl Sim<'_> {
                     best = best.min(distance_to_origin(ra, rb));
                     prev = (p, tau);
                 }
-                best - t.radius
+                best - t.radius - self.cfg.radius
             })
             .collect()
     }
 
+    /// Whether every piece of the motion passes the static test: `line_of_sight` (corner rule)
+    /// at radius 0, else exact clearance >= the radius from the blocked squares and the border.
     pub(super) fn statically_free(&self, motion: &[(Point, f64)]) -> bool {
         let mut prev = self.q;
         motion.iter().all(|&(p, _)| {
-            let ok = prev == p || segment_free(self.grid, prev, p);
+            let ok = prev == p || segment_passes(self.grid, self.test, prev, p);
             prev = p;
             ok
         })
@@ -138,7 +143,7 @@ impl Sim<'_> {
     }
 
     /// Iterations (up to `horizon`) a UAV moving from `p` by `step` per iteration (stopping
-    /// where that would touch a blocked cell) keeps the margin from every disc.
+    /// where that step would fail the static test) keeps the margin from every disc.
     fn rollout(&self, p: Point, step: Point, t1: f64, horizon: usize) -> usize {
         let dt = self.cfg.dt();
         let mut here = p;
@@ -148,7 +153,7 @@ impl Sim<'_> {
             let mut next = here;
             if moving {
                 next = here + step;
-                if !segment_free(self.grid, here, next) {
+                if !segment_passes(self.grid, self.test, here, next) {
                     next = here;
                     moving = false;
                 }
@@ -156,7 +161,7 @@ impl Sim<'_> {
             for (i, t) in self.tracks.iter().enumerate() {
                 let o = t.at(t1 + k as f64 * dt);
                 if distance_to_origin(here - prev[i], next - o)
-                    < t.radius + self.cfg.obstacle_margin
+                    < t.radius + self.cfg.radius + self.cfg.obstacle_margin
                 {
                     return k - 1;
                 }

@@ -5,8 +5,9 @@ use super::obstacles::{MovingObstacle, Track};
 use super::route::{GlobalPlan, Route};
 use super::safety::{finish, Moves};
 use crate::error::Result;
+use crate::grid::clearance::{segment_clearance, SegmentTest};
 use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
-use crate::path::polyline::segment_free;
+use crate::path::polyline::segment_passes;
 use crate::search::Workspace;
 use rayon::prelude::*;
 use std::collections::VecDeque;
@@ -57,9 +58,12 @@ pub struct FusionOutcome {
     pub remaining_distance: f64,
     /// Length of the trajectory.
     pub path_length: f64,
-    /// Smallest distance between the trajectory and a blocked cell's square (inf: none).
+    /// Exact clearance of the flown trajectory (the UAV's centre path, `path_clearance`): its
+    /// smallest distance to a blocked cell's square or the grid's outside; >= `radius`.
+    /// Infinite for `NoPath`.
     pub min_clearance_cells: f64,
-    /// Per moving obstacle, the smallest distance between the UAV and its surface.
+    /// Per moving obstacle, the smallest distance between the UAV's surface (radius r) and the
+    /// obstacle's.
     pub min_clearance_obstacles: Vec<f64>,
     /// Switches from path following to the field.
     pub apf_activations: u64,
@@ -70,8 +74,9 @@ pub struct FusionOutcome {
     /// Escapes that found a detour, and those that did not.
     pub escapes: u64,
     pub escape_failures: u64,
-    /// (iteration, obstacle) pairs in which the UAV came closer to a moving obstacle's centre
-    /// than its radius, plus iterations whose motion touched a blocked cell.
+    /// (iteration, obstacle) pairs in which the UAV's centre came closer to a moving obstacle's
+    /// centre than the sum of their radii, plus iterations whose motion failed the static test
+    /// (touched a blocked cell; with r > 0, came closer than r to one or to the border).
     pub collisions: u64,
     /// Obstacle centres at the start of every iteration and at the end: (iterations + 1) rows
     /// of one point per obstacle, row-major.
@@ -146,6 +151,8 @@ pub fn simulate_many(
 
 pub(super) struct Sim<'a> {
     pub(super) grid: &'a OccupancyGrid,
+    /// The static test of every motion: line of sight, or clearance >= `cfg.radius`.
+    pub(super) test: SegmentTest,
     pub(super) field: ObstacleDistance<'a>,
     pub(super) cfg: &'a FusionConfig,
     pub(super) tracks: Vec<Track>,
@@ -179,6 +186,12 @@ impl<'a> Sim<'a> {
     ) -> Self {
         let q = route.pts[0];
         let goal = route.pts[route.pts.len() - 1];
+        // The radius was validated with the config.
+        let test = SegmentTest::new(cfg.radius, false).unwrap_or(SegmentTest::LineOfSight {
+            corner_cutting: false,
+        });
+        let start_clearance =
+            segment_clearance(grid, [q.x, q.y, 0.0], [q.x, q.y, 0.0], f64::INFINITY);
         let k = tracks.len();
         let budget = cfg.iteration_budget(route.total());
         let out = FusionOutcome {
@@ -189,7 +202,7 @@ impl<'a> Sim<'a> {
             max_iterations: budget,
             remaining_distance: route.total(),
             path_length: 0.0,
-            min_clearance_cells: f64::INFINITY,
+            min_clearance_cells: start_clearance,
             min_clearance_obstacles: vec![f64::INFINITY; k],
             apf_activations: 0,
             apf_iterations: 0,
@@ -209,6 +222,7 @@ impl<'a> Sim<'a> {
         };
         Self {
             grid,
+            test,
             field,
             cfg,
             tracks,
@@ -282,7 +296,7 @@ impl<'a> Sim<'a> {
         let mut near = false;
         let mut clear = true;
         for (i, t) in self.tracks.iter().enumerate() {
-            let d = (self.q - c0[i]).norm() - t.radius;
+            let d = (self.q - c0[i]).norm() - t.radius - self.cfg.radius;
             let approaching = (c1[i] - c0[i]).dot(&(self.q - c0[i])) > 0.0;
             near |= d < safety;
             clear &= d >= safety && (d > p0 || !approaching);
@@ -308,7 +322,7 @@ impl<'a> Sim<'a> {
             .tracks
             .iter()
             .zip(c0)
-            .map(|(t, &c)| (c, t.radius))
+            .map(|(t, &c)| (c, t.radius + self.cfg.radius))
             .collect();
         let force = self
             .cfg
@@ -322,11 +336,12 @@ impl<'a> Sim<'a> {
         }
         let step = self.cfg.step;
         let to_goal = self.goal - self.q;
-        let primary = if to_goal.norm() <= step && segment_free(self.grid, self.q, self.goal) {
-            finish(self.goal, to_goal.norm() / step)
-        } else {
-            vec![(self.q + force * (step / force.norm()), 1.0)]
-        };
+        let primary =
+            if to_goal.norm() <= step && segment_passes(self.grid, self.test, self.q, self.goal) {
+                finish(self.goal, to_goal.norm() / step)
+            } else {
+                vec![(self.q + force * (step / force.norm()), 1.0)]
+            };
         self.choose(primary, force, c0, c1).0
     }
 
@@ -349,7 +364,8 @@ impl<'a> Sim<'a> {
             if p != prev {
                 self.out.path_length += (p - prev).norm();
                 let cap = self.out.min_clearance_cells;
-                self.out.min_clearance_cells = self.field.segment_clearance(prev, p, cap);
+                self.out.min_clearance_cells =
+                    segment_clearance(self.grid, [prev.x, prev.y, 0.0], [p.x, p.y, 0.0], cap);
             }
             self.out.trajectory.push([p.x, p.y]);
             self.out.times.push(t0 + tau * dt);
@@ -518,6 +534,106 @@ mod tests {
             }
         }
         assert!(runs > 10 && reached * 10 >= runs * 8, "{reached}/{runs}");
+    }
+
+    fn flown(out: &FusionOutcome) -> Vec<[f64; 3]> {
+        out.trajectory.iter().map(|p| [p[0], p[1], 0.0]).collect()
+    }
+
+    #[test]
+    fn a_step_closer_than_the_radius_is_inadmissible() {
+        use crate::grid::test_grids::grid2;
+        let g = grid2(9, &[[4, 4]]);
+        let route = Route::new(vec![Point::new(2.0, 2.0), Point::new(2.0, 6.0)]);
+        for (radius, near_block, near_border) in [(0.0, true, true), (1.0, false, false)] {
+            let cfg = FusionConfig {
+                radius,
+                ..FusionConfig::default()
+            };
+            let field = ObstacleDistance::new(&g).unwrap();
+            let mut sim = Sim::new(&g, field, &cfg, vec![], route.clone());
+            sim.q = Point::new(3.0, 3.0);
+            // 0.5 from the block's square: a point UAV passes, radius 1 does not.
+            assert_eq!(
+                sim.statically_free(&[(Point::new(3.0, 4.0), 1.0)]),
+                near_block
+            );
+            sim.q = Point::new(1.0, 1.0);
+            assert_eq!(
+                sim.statically_free(&[(Point::new(0.0, 1.0), 1.0)]),
+                near_border
+            );
+            // Exactly 1.5 from the square and from the border.
+            assert!(sim.statically_free(&[(Point::new(1.0, 2.0), 1.0)]));
+            assert!(sim.statically_free(&[(sim.q, 1.0)]));
+        }
+    }
+
+    #[test]
+    fn the_uav_radius_counts_against_moving_discs() {
+        let g = OccupancyGrid::empty(&[20, 9]).unwrap();
+        let obstacle = MovingObstacle {
+            motion: Motion::Bounce {
+                position: [15.0, 4.0],
+                velocity: [-0.4, 0.0],
+            },
+            radius: 0.8,
+        };
+        for radius in [0.5, 1.0, 1.5] {
+            let cfg = FusionConfig {
+                radius,
+                ..FusionConfig::default()
+            };
+            let p = plan(&g, [2, 4], [17, 4], &cfg);
+            let out = simulate(&g, &p, std::slice::from_ref(&obstacle), &cfg).unwrap();
+            assert_eq!(out.status, FusionStatus::Found, "{radius}");
+            assert_eq!(out.collisions, 0);
+            // Surface to surface: the UAV's disc keeps the margin from the obstacle's.
+            assert!(out.min_clearance_obstacles[0] >= cfg.obstacle_margin - 1e-9);
+            let clear = crate::grid::clearance::path_clearance(&g, &flown(&out)).unwrap();
+            assert!(clear >= radius - 1e-9, "{clear} < {radius}");
+            assert!((out.min_clearance_cells - clear).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn seeded_scenarios_keep_the_radius() {
+        use crate::grid::clearance::path_clearance;
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let (mut runs, mut reached) = (0, 0);
+        let mut cornered = vec![];
+        for map in 0..10 {
+            let g = random_map(24, 0.04, &mut rng);
+            for radius in [0.5, 1.0, 1.5] {
+                let cfg = FusionConfig {
+                    radius,
+                    max_iterations: Some(800),
+                    ..FusionConfig::default()
+                };
+                let Ok(p) = plan_global(&g, &[2, 2], &[21, 21], &cfg, &mut Workspace::default())
+                else {
+                    continue;
+                };
+                let Some(stages) = &p.polyline else { continue };
+                assert!(path_clearance(&g, &stages.third).unwrap() >= radius - 1e-9);
+                let obstacles = crossing_obstacles(&stages.third, 24, 2 + map % 2, &mut rng);
+                let out = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                if out.collisions > 0 {
+                    cornered.push((map, radius));
+                }
+                let clear = path_clearance(&g, &flown(&out)).unwrap();
+                assert!(clear >= radius - 1e-9, "map {map}: {clear} < {radius}");
+                runs += 1;
+                reached += usize::from(out.status == FusionStatus::Found);
+            }
+        }
+        assert!(runs >= 15 && reached * 10 >= runs * 7, "{reached}/{runs}");
+        // Known, not hidden: the static guarantee holds in every run, but one UAV of radius 1
+        // is cornered. Its clearance-1 free space there is a thin pocket (y <= 12.5 near
+        // (18.4, 12.5)) that this test's looping obstacle (radius 0.65, placed without regard
+        // to the walls) patrols within 1.27 of, below 1 + 0.65: 106 (iteration, obstacle)
+        // contacts. A change to this list is a change in behaviour to look at.
+        assert_eq!(cornered, vec![(8, 1.0)]);
     }
 
     #[test]

@@ -15,11 +15,17 @@
 //! - stage 2 (moving or inserting a node): no segment's capped clearance drops, the worst one
 //!   of the changed stretch strictly rises, and the whole path stays no longer than the input.
 //!
+//! With a vehicle radius r > 0 ([`polyline_optimise_radius`]) the segment test is instead the
+//! exact clearance (`grid::clearance::segment_clearance`, border included) >= r, for the input
+//! and for every new segment, so the output keeps r along its whole continuous polyline; r = 0
+//! is the line-of-sight test above, unchanged.
+//!
 //! Hence the output touches no blocked cell, is never longer than the input, and its capped
 //! clearance min(c, clearance) is nowhere below the input's: wherever the input keeps c, so does
 //! the output; where the input comes closer, stage 2 pushes nodes outward when a position
 //! within reach keeps the other rules.
 use crate::error::{positive, Result};
+use crate::grid::clearance::SegmentTest;
 use crate::grid::line_of_sight::line_of_sight;
 use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
 use crate::invalid;
@@ -121,18 +127,48 @@ pub fn polyline_optimise(
     path: &[[f64; 3]],
     options: &PolylineOptions,
 ) -> Result<PolylineStages> {
+    polyline_optimise_radius(grid, path, options, 0.0)
+}
+
+/// [`polyline_optimise`] for a vehicle of `radius` cells (finite, >= 0; the error names
+/// `radius`): every input segment must keep exact clearance >= radius from the blocked squares
+/// and the grid's outside (a path of `search::RadiusGrid` does), and every segment the stages
+/// make keeps it. `radius = 0` is [`polyline_optimise`].
+///
+/// ```
+/// use _core::grid::{clearance::path_clearance, OccupancyGrid};
+/// use _core::path::polyline::{polyline_optimise_radius, PolylineOptions};
+/// let grid = OccupancyGrid::from_blocked(&[7, 7], (0..49).map(|i| i == 24)).unwrap();
+/// // Around the centre block (3, 3) at distance 1.5, and 1.5 inside the border.
+/// let path = [[1.0, 1.0, 0.0], [1.0, 5.0, 0.0], [5.0, 5.0, 0.0]];
+/// let out = polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.0).unwrap();
+/// assert!(path_clearance(&grid, &out.third).unwrap() >= 1.0 - 1e-9);
+/// assert!(polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.6).is_err());
+/// ```
+pub fn polyline_optimise_radius(
+    grid: &OccupancyGrid,
+    path: &[[f64; 3]],
+    options: &PolylineOptions,
+    radius: f64,
+) -> Result<PolylineStages> {
     options.validate()?;
+    let test = SegmentTest::new(radius, false)?;
     let field = ObstacleDistance::new(grid)?;
     let pts: Vec<Point> = checked_path(grid, "path", path)?
         .into_iter()
         .map(|p| Point::new(p[0], p[1]))
         .collect();
     for (i, w) in pts.windows(2).enumerate() {
-        if !segment_free(grid, w[0], w[1]) {
+        if !segment_passes(grid, test, w[0], w[1]) {
+            let what = if radius > 0.0 {
+                format!("comes closer than radius {radius} to a blocked cell or the border")
+            } else {
+                "touches a blocked cell or leaves the grid".to_string()
+            };
             return Err(invalid!(
-                "path: segment {i} from ({}, {}) to ({}, {}) touches a blocked cell or leaves \
-                 the grid; the optimisation needs a collision-free input (a grid path without \
-                 corner cutting is one)",
+                "path: segment {i} from ({}, {}) to ({}, {}) {what}; the optimisation needs a \
+                 collision-free input (a grid path without corner cutting, on the radius's \
+                 inflation when radius > 0, is one)",
                 w[0].x,
                 w[0].y,
                 w[1].x,
@@ -146,6 +182,7 @@ pub fn polyline_optimise(
         grid,
         field: &field,
         options,
+        test,
     };
     let first = stages.simplify(pts);
     let second = stages.repair(first.clone(), budget);
@@ -165,6 +202,15 @@ pub(crate) fn segment_free(grid: &OccupancyGrid, a: Point, b: Point) -> bool {
     line_of_sight(grid, [a.x, a.y, 0.0], [b.x, b.y, 0.0], false)
 }
 
+/// Whether the 2D segment passes `test`: [`segment_free`] at radius 0, else exact clearance
+/// >= the radius.
+pub(crate) fn segment_passes(grid: &OccupancyGrid, test: SegmentTest, a: Point, b: Point) -> bool {
+    match test {
+        SegmentTest::LineOfSight { .. } => segment_free(grid, a, b),
+        SegmentTest::Radius(_) => test.passes(grid, [a.x, a.y, 0.0], [b.x, b.y, 0.0], 0.0),
+    }
+}
+
 fn to_array(pts: &[Point]) -> Vec<[f64; 3]> {
     pts.iter().map(|p| [p.x, p.y, 0.0]).collect()
 }
@@ -178,11 +224,13 @@ struct Stages<'a> {
     grid: &'a OccupancyGrid,
     field: &'a ObstacleDistance<'a>,
     options: &'a PolylineOptions,
+    /// The segment test of every new segment (line of sight, or clearance >= the radius).
+    test: SegmentTest,
 }
 
 impl Stages<'_> {
     fn free(&self, a: Point, b: Point) -> bool {
-        segment_free(self.grid, a, b)
+        segment_passes(self.grid, self.test, a, b)
     }
 
     /// Capped segment clearance.
@@ -492,8 +540,59 @@ mod tests {
         assert!(polyline_optimise(&g, &path, &off).is_ok());
     }
 
+    #[test]
+    fn a_radius_rejects_a_close_input_and_keeps_the_clearance() {
+        // A block at (3, 3) of a 7 x 7 grid; x = 2 passes 0.5 from it.
+        let g = grid_from(7, (0..49).map(|i| i == 24).collect());
+        let close = [[2.0, 1.0, 0.0], [2.0, 5.0, 0.0]];
+        let opts = PolylineOptions::default();
+        assert!(polyline_optimise_radius(&g, &close, &opts, 0.5).is_ok());
+        let e = polyline_optimise_radius(&g, &close, &opts, 0.6)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("segment 0") && e.contains("radius 0.6"), "{e}");
+        let e = polyline_optimise_radius(&g, &close, &opts, -1.0).unwrap_err();
+        assert!(e.to_string().starts_with("radius:"), "{e}");
+        // Radius 0 is the line-of-sight version exactly.
+        let path = astar_path(&g, [0, 0], [6, 6]).unwrap();
+        assert_eq!(
+            polyline_optimise_radius(&g, &path, &opts, 0.0).unwrap(),
+            polyline_optimise(&g, &path, &opts).unwrap()
+        );
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Property: from a path of the radius's A*, every stage keeps exact clearance >= the
+        /// radius (border included), keeps the end points and is never longer.
+        #[test]
+        fn every_stage_keeps_the_radius(
+            flags in proptest::collection::vec(proptest::bool::weighted(0.12), 16 * 16),
+            radius in prop::sample::select(vec![0.5, 1.0, 1.5]),
+            d in 0.0f64..8.0,
+            c in 0.0f64..2.0,
+        ) {
+            use crate::grid::clearance::path_clearance;
+            use crate::search::{RadiusGrid, SearchOptions, SearchStatus, Workspace};
+            let n = 16;
+            let g = grid_from(n, flags);
+            let rg = RadiusGrid::new(&g, radius, false).unwrap();
+            let (s, t) = ([2i64, 2], [13i64, 13]);
+            prop_assume!(!rg.planning().is_blocked([2, 2, 0]) && !rg.planning().is_blocked([13, 13, 0]));
+            let out = rg.astar(&s, &t, &SearchOptions::default(), &mut Workspace::default()).unwrap();
+            prop_assume!(out.status == SearchStatus::Found);
+            let path: Vec<[f64; 3]> = out.path.iter().map(|p| [p[0] as f64, p[1] as f64, 0.0]).collect();
+            let opts = PolylineOptions { safety_distance: d, sample_interval: 0.25, clearance: c };
+            let stages = polyline_optimise_radius(&g, &path, &opts, radius).unwrap();
+            for stage in [&stages.first, &stages.second, &stages.third] {
+                prop_assert_eq!(stage[0], path[0]);
+                prop_assert_eq!(stage[stage.len() - 1], path[path.len() - 1]);
+                let clear = path_clearance(&g, stage).unwrap();
+                prop_assert!(clear >= radius - 1e-9, "{} < {}", clear, radius);
+                prop_assert!(length(&pts(stage)) <= length(&pts(&path)) + 1e-9);
+            }
+        }
+
         #[test]
         fn guarantees_on_random_maps(
             flags in proptest::collection::vec(proptest::bool::weighted(0.25), 14 * 14),
