@@ -164,14 +164,17 @@ def test_polyline_rejects_a_colliding_input() -> None:
 
 
 def check_flight(grid: np.ndarray, result: fusion.FusionResult) -> None:
-    """Independent collision check of a flight: every trajectory segment passes line_of_sight,
-    and no obstacle comes closer than its radius (obstacles linear between iteration ends)."""
+    """Independent collision check of a flight: every trajectory segment passes line_of_sight
+    (with a UAV radius: the trajectory's exact clearance is >= it), and no obstacle's surface
+    comes closer than the margin to the UAV's (obstacles linear between iteration ends)."""
     dt = result.config.step / result.config.speed
     traj, times = result.path, result.times
     assert np.all(np.diff(times) >= -1e-12)
     for p, q in zip(traj[:-1], traj[1:]):
         if not np.array_equal(p, q):
             assert uavplan.line_of_sight(grid, p, q)
+    if result.config.radius > 0:
+        assert uavplan.clearance(grid, traj) >= result.config.radius - 1e-9
     positions = result.obstacle_positions
 
     def centre(t: float, k: int) -> np.ndarray:
@@ -184,7 +187,8 @@ def check_flight(grid: np.ndarray, result: fusion.FusionResult) -> None:
             a, b = p - centre(t0, k), q - centre(t1, k)
             d = b - a
             s = 0.0 if d @ d == 0 else float(np.clip(-(a @ d) / (d @ d), 0.0, 1.0))
-            assert np.linalg.norm(a + s * d) >= obstacle.radius + result.config.obstacle_margin - 1e-6
+            reach = obstacle.radius + result.config.radius + result.config.obstacle_margin
+            assert np.linalg.norm(a + s * d) >= reach - 1e-6
 
 
 @pytest.mark.parametrize("config", [IMPROVED, TRADITIONAL, LITERAL], ids=["improved", "traditional", "literal"])
@@ -202,6 +206,110 @@ def test_no_collision_on_seeded_scenarios(size: int, kind: str, config: FusionCo
         assert r.min_clearance_cells > 0
         assert np.array_equal(r.path[-1], goal)
         check_flight(grid, r)
+
+
+# --- the UAV's radius ---------------------------------------------------------------------
+
+RADII = (0.5, 1.0, 1.5)
+
+# Flights whose UAV of the given radius was cornered by a moving obstacle (seeded scenarios, seed
+# as in check_radius_flights). Not hidden: the static guarantee holds in them too, but a wide UAV
+# has less room to dodge (a bouncing obstacle flies over blocks into a stretch where the UAV's
+# clearance-r free space is a corridor). (case, radius) -> scenario seeds with collisions; any
+# change to this list is a change in behaviour to look at.
+CORNERED = {
+    ("paper 20 simple", 1.5): {961975133},
+    ("random 1", 1.5): {4010755824},
+}
+
+
+def clear_cell(grid: np.ndarray, corner: tuple[int, int], radius: float) -> tuple[int, int]:
+    """The free cell nearest to ``corner`` whose centre has clearance >= radius."""
+    cells = sorted(np.argwhere(~grid.astype(bool)).tolist(), key=lambda c: (abs(c[0] - corner[0]) + abs(c[1] - corner[1]), c))
+    return next((x, y) for x, y in cells if uavplan.clearance(grid, [[float(x), float(y)]]) >= radius)
+
+
+def check_radius_flights(grid: np.ndarray, corners, config: FusionConfig, scenarios: int, seed: int) -> tuple[int, int, set[int]]:
+    """Flies ``scenarios`` seeded moving-obstacle scenarios and the static flight between the
+    cells with clearance >= radius nearest to ``corners``; asserts the radius on every polyline
+    stage and on every flown path. Returns (flights, reached, seeds of the flights that
+    collided with a moving obstacle)."""
+    radius = config.radius
+    start, goal = (clear_cell(grid, c, radius) for c in corners)
+    plan = fusion.global_plan(grid, start, goal, config)
+    if not plan.found:
+        return 0, 0, set()
+    for stage in (plan.first, plan.second, plan.path):
+        assert uavplan.clearance(grid, stage) >= radius - 1e-9
+    static = fusion.run_fusion(grid, start, goal, config=config)
+    assert static.found and static.collisions == 0
+    scen, seeds = fusion.random_scenarios(grid, start, goal, scenarios, max(2, grid.shape[0] // 10), seed, config=config)
+    results = [static, *fusion.run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)]
+    collided = set()
+    for r in results:
+        assert r.status in ("found", "budget_exhausted")
+        flown = uavplan.clearance(grid, r.path)
+        assert flown >= radius - 1e-9, f"seed {r.seed}: {flown} < {radius}"
+        assert r.min_clearance_cells == pytest.approx(flown, abs=1e-9)
+        if r.collisions:
+            collided.add(r.seed)
+            continue
+        assert r.min_clearance >= config.obstacle_margin - 1e-9
+        check_flight(grid, r)
+    return len(results), sum(r.found for r in results), collided
+
+
+@pytest.mark.parametrize("radius", RADII)
+def test_the_radius_is_kept_on_the_paper_maps(radius: float) -> None:
+    flights = reached = 0
+    for size in (20, 30, 40, 50):
+        for kind in ("simple", "complex"):
+            grid, _, _ = paper_2d(size, kind)
+            n, k, collided = check_radius_flights(grid, [(0, 0), (size - 1, size - 1)], FusionConfig(radius=radius), 6, 11)
+            assert collided == CORNERED.get((f"paper {size} {kind}", radius), set())
+            flights, reached = flights + n, reached + k
+    # Radius 1 and above closes the complex maps' passages (no path there, which is a status).
+    assert flights >= (48 if radius < 1 else 18) and reached * 10 >= flights * 8, f"{reached}/{flights}"
+
+
+@pytest.mark.parametrize("radius", RADII)
+def test_the_radius_is_kept_on_seeded_random_maps(radius: float) -> None:
+    flights = reached = 0
+    for seed in range(6):
+        grid = np.random.default_rng(seed).random((24, 24)) < 0.04
+        n, k, collided = check_radius_flights(grid, [(1, 1), (22, 22)], FusionConfig(radius=radius), 4, seed)
+        assert collided == CORNERED.get((f"random {seed}", radius), set())
+        flights, reached = flights + n, reached + k
+    assert flights >= 25 and reached * 10 >= flights * 9, f"{reached}/{flights}"
+
+
+def test_radius_zero_is_the_point_uav() -> None:
+    grid, start, goal = paper_2d(20, "complex")
+    a = fusion.run_fusion(grid, start, goal, 3, seed=4)
+    b = fusion.run_fusion(grid, start, goal, 3, seed=4, config=FusionConfig(radius=0.0))
+    assert np.array_equal(a.path, b.path) and a.collisions == b.collisions == 0
+    # The reported clearance is the exact one of the flown path, border included.
+    assert a.min_clearance_cells == pytest.approx(uavplan.clearance(grid, a.path), abs=1e-12)
+
+
+@pytest.mark.parametrize("value", [-0.5, math.nan, math.inf])
+def test_a_bad_radius_names_it(value: float) -> None:
+    with pytest.raises(ValueError, match="^radius: must be a finite number >= 0"):
+        FusionConfig(radius=value)
+    with pytest.raises(TypeError, match="^radius"):
+        FusionConfig(radius="1")  # type: ignore[arg-type]
+
+
+def test_start_or_goal_closer_than_the_radius_is_an_error() -> None:
+    grid, start, goal = paper_2d(20, "simple")
+    config = FusionConfig(radius=1.0)
+    with pytest.raises(ValueError, match=r"^start: cell \(0, 0\) is closer than radius 1"):
+        fusion.run_fusion(grid, start, goal, config=config)
+    inner = clear_cell(grid, (0, 0), 1.0)
+    with pytest.raises(ValueError, match=r"^goal: cell \(19, 19\) is closer than radius 1"):
+        fusion.global_plan(grid, inner, goal, config)
+    with pytest.raises(ValueError, match="^start"):
+        fusion.random_scenarios(grid, start, goal, 2, 2, 0, config=config)
 
 
 def test_terminates_within_the_iteration_limit() -> None:

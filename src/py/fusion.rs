@@ -82,6 +82,7 @@ fn config(obj: &Bound<'_, PyAny>) -> PyResult<FusionConfig> {
     };
     cfg.heuristic = heuristic.parse::<Heuristic>()?;
     cfg.dynamic_weight = attr(obj, "dynamic_weight", "a bool")?;
+    cfg.radius = num("radius")?;
     cfg.polyline.validate().map_err(polyline_error)?;
     cfg.validate()?;
     Ok(cfg)

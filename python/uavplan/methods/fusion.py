@@ -84,6 +84,18 @@ class FusionConfig:
     iteration lasts ``step / speed``); ``stall_window``: iterations over which local minima and
     oscillation are detected. ``polyline_*``: the three-stage optimisation (safety distance d,
     sample interval r, target clearance). ``heuristic`` and ``dynamic_weight``: the global search.
+
+    ``radius``: the UAV's radius r in cells (finite, >= 0; 0, the default, is a point UAV and
+    today's behaviour exactly). With r > 0 the global search runs on the exact inflation without
+    corner cutting (as :func:`uavplan.astar` with ``radius=``), the polyline stages accept only
+    segments with exact clearance >= r, and every flown step (path following, field steps,
+    escapes) keeps exact clearance >= r from the blocked squares and the grid's outside, so
+    ``uavplan.clearance(grid, path) >= radius`` for the plan and the flown trajectory
+    (:attr:`FusionResult.min_clearance_cells` is that clearance). Start and goal need clearance
+    >= r (else ValueError naming them). Moving obstacles count surface to surface: the UAV's
+    disc of radius r collides with an obstacle of radius rho when their centres come closer than
+    r + rho, and ``safety_threshold``, ``obstacle_margin`` and ``min_clearance`` are distances
+    between the two surfaces.
     """
 
     attractive_gain: float = 30.0
@@ -106,6 +118,7 @@ class FusionConfig:
     polyline_clearance: float = 1.0
     heuristic: str = "euclidean"
     dynamic_weight: bool = True
+    radius: float = 0.0
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -209,12 +222,15 @@ class FusionResult(Result):
     seconds: the flown trajectory, the start, every iteration's end and every path node passed
     within one; ``length`` and ``turning_angle_deg`` are its metrics (NaN when the goal was not
     reached). ``iterations``: steps taken (each at most ``step`` long, waiting included). ``min_clearance_cells``:
-    smallest distance from the trajectory to a blocked cell's square; ``min_clearance_obstacles``
-    (K,): per moving obstacle, smallest distance to its surface. ``apf_activations``: switches to
+    the trajectory's exact clearance (:func:`uavplan.clearance`), its smallest distance to a
+    blocked cell's square or the grid's outside, >= ``config.radius``; ``min_clearance_obstacles``
+    (K,): per moving obstacle, smallest distance between its surface and the UAV's (radius
+    ``config.radius``). ``apf_activations``: switches to
     the field; ``apf_iterations``: iterations it steered. ``local_minima``/``oscillations``:
     detections; ``escapes``/``escape_failures``: replanning detours found or not.
-    ``collisions``: (iteration, obstacle) pairs closer than the radius plus iterations touching a
-    blocked cell. ``obstacle_positions`` (iterations + 1, K, 2): centres at every iteration
+    ``collisions``: (iteration, obstacle) pairs whose centres came closer than the sum of the two
+    radii, plus iterations whose step failed the static test (touching a blocked cell, or with a
+    radius closer than it to one or to the border). ``obstacle_positions`` (iterations + 1, K, 2): centres at every iteration
     boundary. ``seed``: the seed the obstacles were drawn from, if they were.
     """
 
@@ -398,7 +414,8 @@ def random_obstacles(
     (NumPy's default generator). Even-numbered ones bounce, odd ones loop.
 
     Each picks a path point P at a uniform 20 %..80 % of the path's length and a radius and a
-    speed uniform in ``radius`` and ``speed``. A bouncing obstacle gets a uniform heading and
+    speed uniform in ``radius`` and ``speed`` (the obstacles' radii; the UAV's is
+    ``config.radius``, and the distances below are between the two surfaces). A bouncing obstacle gets a uniform heading and
     starts where it passes through P (up to reflections) when a UAV flying the path at
     ``config.speed`` would arrive there; it ignores the static map (flies over it). A looping
     one circles P through 3 or 4 waypoints at a uniform distance in ``loop_size`` (clamped to
@@ -501,14 +518,16 @@ def _fold(u: np.ndarray, lo: float, hi: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 
 def _acceptable(grid: OccupancyGrid, o: MovingObstacle, start: np.ndarray, goal: np.ndarray, config: FusionConfig) -> bool:
+    # Surface to surface: the UAV's disc (config.radius) against the obstacle's.
+    reach = o.radius + config.radius
     if o.kind == "bounce":
-        return float(np.linalg.norm(np.asarray(o.position) - start)) - o.radius > config.safety_threshold + 1.0
+        return float(np.linalg.norm(np.asarray(o.position) - start)) - reach > config.safety_threshold + 1.0
     w = np.asarray(o.waypoints)
-    first_ok = float(np.linalg.norm(w[0] - start)) - o.radius > config.safety_threshold + 1.0
+    first_ok = float(np.linalg.norm(w[0] - start)) - reach > config.safety_threshold + 1.0
     loop = np.vstack([w, w[:1]])
     goal_gap = min(_point_segment(goal, a, b) for a, b in zip(loop[:-1], loop[1:]))
     free = float(segment_clearances(grid, loop).min()) >= o.radius + 0.1
-    return first_ok and goal_gap - o.radius > 1.0 and free
+    return first_ok and goal_gap - reach > 1.0 and free
 
 
 def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
