@@ -1,5 +1,7 @@
 //! The fusion of the improved A* and the improved artificial potential field (paper, method 2,
-//! Table 4), as a deterministic simulation of a point UAV among scripted moving obstacles.
+//! Table 4), as a deterministic simulation of a UAV among scripted moving obstacles: a point, or
+//! a disc of `FusionConfig::radius` r that keeps exact clearance r from the blocked squares and
+//! the border along the plan and every flown step, and meets moving discs surface to surface.
 //!
 //! Table 4's steps: (1) the grid, start and goal are the caller's; (2) [`plan_global`] searches
 //! with f = g + w(n)(1 + r/R) h; (3) it optimises the path with the three-stage polyline

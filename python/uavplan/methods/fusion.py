@@ -14,7 +14,9 @@ Table 4, step by step, and where each step happens (all in the Rust core, interp
    at the goal or after ``max_iterations`` (by default sized from the optimised path's length).
 
 Every step is checked before it is taken: it must pass :func:`uavplan.line_of_sight` (corner
-rule) and keep ``obstacle_margin`` from every moving disc over the whole step. Collisions are
+rule) — for a UAV of ``FusionConfig.radius`` r > 0, keep exact clearance >= r from the blocked
+squares and the border — and keep ``obstacle_margin`` from every moving disc over the whole step
+(surface to surface). Collisions are
 still measured, not assumed away. Moving obstacles follow scripted trajectories
 (:class:`MovingObstacle`); :func:`random_obstacles` draws them from a seed, so the same seed
 gives the same trajectory. The choices the paper leaves open are in docs/interpretation.md.
