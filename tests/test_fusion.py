@@ -288,8 +288,10 @@ def test_radius_zero_is_the_point_uav() -> None:
     a = fusion.run_fusion(grid, start, goal, 3, seed=4)
     b = fusion.run_fusion(grid, start, goal, 3, seed=4, config=FusionConfig(radius=0.0))
     assert np.array_equal(a.path, b.path) and a.collisions == b.collisions == 0
-    # The reported clearance is the exact one of the flown path, border included.
-    assert a.min_clearance_cells == pytest.approx(uavplan.clearance(grid, a.path), abs=1e-12)
+    # At radius 0 the reported clearance leaves the border out, as before the radius existed.
+    cells = fusion.segment_clearances(grid, a.path, math.inf).min()
+    assert a.min_clearance_cells == pytest.approx(cells, abs=1e-12)
+    assert a.min_clearance_cells >= uavplan.clearance(grid, a.path)
 
 
 @pytest.mark.parametrize("value", [-0.5, math.nan, math.inf])

@@ -58,8 +58,11 @@ pub struct FusionOutcome {
     pub remaining_distance: f64,
     /// Length of the trajectory.
     pub path_length: f64,
-    /// Exact clearance of the flown trajectory (the UAV's centre path, `path_clearance`): its
-    /// smallest distance to a blocked cell's square or the grid's outside; >= `radius`.
+    /// Smallest distance between the trajectory (the UAV's centre path) and a blocked cell's
+    /// square (inf: none). With a radius r > 0 the grid's outside counts too: it is then the
+    /// exact `path_clearance` of the trajectory, the quantity the guarantee keeps >= r. At r = 0
+    /// the border is left out as before (so the recorded statistics keep their numbers: a point
+    /// UAV's field steps may graze the map's edge, within 6e-5 of it on the 40 x 40 simple map).
     /// Infinite for `NoPath`.
     pub min_clearance_cells: f64,
     /// Per moving obstacle, the smallest distance between the UAV's surface (radius r) and the
@@ -190,8 +193,12 @@ impl<'a> Sim<'a> {
         let test = SegmentTest::new(cfg.radius, false).unwrap_or(SegmentTest::LineOfSight {
             corner_cutting: false,
         });
-        let start_clearance =
-            segment_clearance(grid, [q.x, q.y, 0.0], [q.x, q.y, 0.0], f64::INFINITY);
+        // With a radius, the clearance the guarantee covers (border included), from the start.
+        let start_clearance = if cfg.radius > 0.0 {
+            segment_clearance(grid, [q.x, q.y, 0.0], [q.x, q.y, 0.0], f64::INFINITY)
+        } else {
+            f64::INFINITY
+        };
         let k = tracks.len();
         let budget = cfg.iteration_budget(route.total());
         let out = FusionOutcome {
@@ -364,8 +371,11 @@ impl<'a> Sim<'a> {
             if p != prev {
                 self.out.path_length += (p - prev).norm();
                 let cap = self.out.min_clearance_cells;
-                self.out.min_clearance_cells =
-                    segment_clearance(self.grid, [prev.x, prev.y, 0.0], [p.x, p.y, 0.0], cap);
+                self.out.min_clearance_cells = if self.cfg.radius > 0.0 {
+                    segment_clearance(self.grid, [prev.x, prev.y, 0.0], [p.x, p.y, 0.0], cap)
+                } else {
+                    self.field.segment_clearance(prev, p, cap)
+                };
             }
             self.out.trajectory.push([p.x, p.y]);
             self.out.times.push(t0 + tau * dt);

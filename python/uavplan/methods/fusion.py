@@ -93,7 +93,7 @@ class FusionConfig:
     segments with exact clearance >= r, and every flown step (path following, field steps,
     escapes) keeps exact clearance >= r from the blocked squares and the grid's outside, so
     ``uavplan.clearance(grid, path) >= radius`` for the plan and the flown trajectory
-    (:attr:`FusionResult.min_clearance_cells` is that clearance). Start and goal need clearance
+    (:attr:`FusionResult.min_clearance_cells` is then that clearance). Start and goal need clearance
     >= r (else ValueError naming them). Moving obstacles count surface to surface: the UAV's
     disc of radius r collides with an obstacle of radius rho when their centres come closer than
     r + rho, and ``safety_threshold``, ``obstacle_margin`` and ``min_clearance`` are distances
@@ -224,8 +224,9 @@ class FusionResult(Result):
     seconds: the flown trajectory, the start, every iteration's end and every path node passed
     within one; ``length`` and ``turning_angle_deg`` are its metrics (NaN when the goal was not
     reached). ``iterations``: steps taken (each at most ``step`` long, waiting included). ``min_clearance_cells``:
-    the trajectory's exact clearance (:func:`uavplan.clearance`), its smallest distance to a
-    blocked cell's square or the grid's outside, >= ``config.radius``; ``min_clearance_obstacles``
+    smallest distance from the trajectory to a blocked cell's square; with ``config.radius`` > 0
+    the grid's outside counts too, so it is the trajectory's exact :func:`uavplan.clearance`,
+    >= ``config.radius`` (at radius 0 the border is left out, as before); ``min_clearance_obstacles``
     (K,): per moving obstacle, smallest distance between its surface and the UAV's (radius
     ``config.radius``). ``apf_activations``: switches to
     the field; ``apf_iterations``: iterations it steered. ``local_minima``/``oscillations``:
