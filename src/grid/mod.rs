@@ -2,6 +2,7 @@
 //! how far is the nearest obstacle, how many obstacles lie in a rectangle.
 pub mod clearance;
 pub mod distance;
+pub mod heights;
 pub mod line_of_sight;
 pub mod obstacle_count;
 mod obstacle_distance;

@@ -1,7 +1,7 @@
 //! `uavplan.OccupancyGrid`: a NumPy array taken once into core storage, with the search
 //! workspaces that repeated queries on it reuse.
 use super::convert::{real, type_name};
-use crate::grid::{distance, OccupancyGrid};
+use crate::grid::{distance, heights, OccupancyGrid};
 use crate::search::WorkspacePool;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -302,6 +302,26 @@ impl PyOccupancyGrid {
         let radius = real("radius", radius)?;
         let grid = self.grid.clone();
         let out = py.detach(move || distance::inflate(&grid, radius))?;
+        Ok(Self::wrap(out))
+    }
+
+    /// The derived grid of heights (`grid::heights`): also blocked within `ceil(min_agl)` voxels
+    /// above a blocked voxel of the same column and above `floor(ceiling - 0.5)`, so that a path
+    /// keeping off its blocked cubes keeps `min_agl` above the ground and stays below `ceiling`.
+    #[pyo3(signature = (min_agl=None, ceiling=None))]
+    fn with_heights(
+        &self,
+        py: Python<'_>,
+        min_agl: Option<&Bound<'_, PyAny>>,
+        ceiling: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let min_agl = min_agl
+            .map(|v| real("min_agl", v))
+            .transpose()?
+            .unwrap_or(0.0);
+        let ceiling = ceiling.map(|v| real("ceiling", v)).transpose()?;
+        let grid = self.grid.clone();
+        let out = py.detach(move || heights::with_heights(&grid, min_agl, ceiling))?;
         Ok(Self::wrap(out))
     }
 
