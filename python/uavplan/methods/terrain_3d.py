@@ -26,11 +26,19 @@ the search; the rate is accepted / examined.
 A* and ACO run on the exact inflation without corner cutting, RRT tests every segment's exact
 clearance, the pruning keeps it, and the Bezier fit is accepted only if every chord keeps it
 plus its piece's deviation bound, so the continuous curve does too.
+
+``min_agl`` (cells above the top of the blocked voxel below) and ``ceiling`` (the path's highest
+z, cells) hold on the continuous final path the same way: every stage runs on the derived grid of
+:meth:`uavplan.OccupancyGrid.with_heights` (also blocked within ``ceil(min_agl)`` voxels above a
+blocked voxel of its column and above ``floor(ceiling - 0.5)``), and a path that keeps off its
+blocked cubes keeps both (``src/grid/heights.rs`` has the argument). Results report the
+path's ``min_height_above_ground`` (:func:`min_height_above_ground`) and ``max_z``.
 """
 from __future__ import annotations
 
 import inspect
 import math
+import numbers
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -58,6 +66,7 @@ __all__ = [
     "astar_adaptive",
     "astar_return_counts",
     "bezier",
+    "min_height_above_ground",
     "mission_3d",
     "plan_3d",
     "rrt",
@@ -73,6 +82,87 @@ _SEED_LIMIT = 2**64
 
 def _grid(grid: Any, threshold: float | None, unknown: str | None) -> OccupancyGrid:
     return occupancy(grid, None, "this planner", threshold, unknown)
+
+
+def _heights(g: OccupancyGrid, min_agl: Any, ceiling: Any, points: Sequence[tuple[str, Any]] = ()) -> OccupancyGrid:
+    """The derived grid of ``min_agl`` and ``ceiling`` (``g`` itself without them); each named
+    point (a free cell of ``g``) blocked in it is a ValueError naming the point and why."""
+    min_agl = real("min_agl", min_agl)
+    ceiling = None if ceiling is None else real("ceiling", ceiling)
+    if min_agl == 0.0 and ceiling is None:
+        return g
+    derived = g.with_heights(min_agl, ceiling)
+    ground, free = g.to_numpy(), ~derived.to_numpy()
+    for name, p in points:
+        cell = tuple(p) if isinstance(p, (Sequence, np.ndarray)) else ()
+        if len(cell) != 3 or not all(isinstance(v, numbers.Integral) for v in cell):
+            continue  # not a cell: the planner's own check names it
+        x, y, z = (int(v) for v in cell)
+        if not all(0 <= v < n for v, n in zip((x, y, z), g.shape)) or ground[x, y, z] or free[x, y, z]:
+            continue  # out of bounds or blocked: the planner's own check names it
+        if ceiling is not None and z > math.floor(ceiling - 0.5):
+            raise ValueError(
+                f"{name}: {(x, y, z)} lies above the ceiling: its cube reaches z = {z + 0.5} > ceiling={ceiling}"
+            )
+        below = int(np.flatnonzero(ground[x, y, :z])[-1])
+        raise ValueError(
+            f"{name}: {(x, y, z)} is too low above the ground below: the blocked voxel at z = {below} is "
+            f"{z - below} voxels below; min_agl={min_agl} needs more than ceil(min_agl) = {math.ceil(min_agl)}"
+        )
+    return derived
+
+
+def min_height_above_ground(grid: Any, path: Any) -> float:
+    """The lowest height of the polyline ``path`` (N, 3) above the top face (z + 0.5) of the
+    highest blocked voxel below it in its column, exact per segment: the segment's
+    xy-projection is cut where it crosses cell borders; within one cell z is linear in t and the
+    voxels below stay the same for a path off blocked cubes, so the minimum is at the cut points,
+    each measured against every column whose closed square holds it (a point on a border belongs
+    to the columns on both sides). Columns with no blocked voxel below the point do not count;
+    NaN when none counts or ``path`` is empty."""
+    ground = _grid(grid, None, None).to_numpy()
+    if ground.ndim != 3:
+        raise ValueError(f"grid: heights need a 3D grid [x, y, z], got {ground.ndim}D")
+    pts = as_points("path", path)
+    if len(pts) == 0:
+        return math.nan
+    nx, ny, _ = ground.shape
+    heights: list[float] = []
+
+    def columns(v: float, n: int) -> set[int]:
+        near = math.floor(v + 0.5)
+        cells = {near, near - 1} if v + 0.5 == near else {near}
+        return {c for c in cells if 0 <= c < n}
+
+    def at(p: np.ndarray) -> None:
+        for cx in columns(p[0], nx):
+            for cy in columns(p[1], ny):
+                col = np.flatnonzero(ground[cx, cy, : max(math.floor(p[2] - 0.5 + 1e-9) + 1, 0)])
+                if len(col):
+                    heights.append(float(p[2] - (col[-1] + 0.5)))
+
+    at(pts[0])
+    for a, b in zip(pts[:-1], pts[1:]):
+        d = b - a
+        cuts = {1.0}
+        for axis in (0, 1):
+            if d[axis] != 0.0:
+                lo, hi = sorted((a[axis], b[axis]))
+                for border in np.arange(math.ceil(lo - 0.5), math.floor(hi - 0.5) + 1) + 0.5:
+                    t = (border - a[axis]) / d[axis]
+                    if 0.0 < t < 1.0:
+                        cuts.add(float(t))
+        for t in sorted(cuts):
+            at(b if t == 1.0 else a + t * d)
+    return min(heights) if heights else math.nan
+
+
+def _height(ground: OccupancyGrid, path: np.ndarray) -> float:
+    return min_height_above_ground(ground, path) if ground.ndim == 3 else math.nan
+
+
+def _max_z(path: np.ndarray) -> float:
+    return float(path[:, 2].max()) if path.ndim == 2 and path.shape[1] == 3 and len(path) else math.nan
 
 
 def _rate(accepted: int, examined: int) -> float:
@@ -93,6 +183,8 @@ def astar_adaptive(
     heuristic: str = "euclidean",
     corner_cutting: bool = False,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> PlanResult:
@@ -101,9 +193,12 @@ def astar_adaptive(
     ``"budget_exhausted"`` when reached). Euclidean h and 26-connectivity as in the paper.
     ``radius``, ``threshold`` and ``unknown`` as for :func:`uavplan.astar` (with ``radius > 0``
     the search runs on the exact inflation without corner cutting, and the path keeps
-    ``radius`` along every segment)."""
+    ``radius`` along every segment). ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
+    docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``;
+    a start or goal that violates them is a ValueError saying why."""
+    g = _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)])
     raw = _core.search(
-        _grid(grid, threshold, unknown),
+        g,
         start,
         goal,
         heuristic=heuristic,
@@ -173,6 +268,8 @@ def rrt(
     corner_cutting: bool = False,
     rewire_factor: float = 1.1,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> TreeResult:
@@ -190,9 +287,11 @@ def rrt(
     stops at ``max_samples``, so a seed gives the same result on every machine; a
     ``time_limit_s`` (seconds) adds a wall-clock stop, which makes results depend on the
     machine; ``stopped_by`` in the result says which one ended the run. ``threshold`` and
-    ``unknown`` as for :func:`uavplan.astar`.
+    ``unknown`` as for :func:`uavplan.astar`. ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
+    docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``
+    (samples are still drawn from the whole box).
     """
-    g = _grid(grid, threshold, unknown)
+    g = _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)])
     if step is None:
         step = 0.04 * max(g.shape)
     raw = _core.rrt(
@@ -284,6 +383,8 @@ def aco(
     seed: int = 0,
     corner_cutting: bool = False,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> ColonyResult:
@@ -299,9 +400,10 @@ def aco(
     (seconds) adds a wall-clock stop (``stopped_by`` says which one ended the run).
     ``radius``, ``threshold`` and ``unknown`` as for :func:`uavplan.astar`: with ``radius > 0``
     the ants walk on the exact inflation without corner cutting, so every move keeps
-    ``radius``."""
+    ``radius``. ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
+    docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``."""
     raw = _core.aco(
-        _grid(grid, threshold, unknown),
+        _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)]),
         start,
         goal,
         ants=integer("ants", ants, 1, 2**32),
@@ -383,6 +485,8 @@ def bezier(
     corner_cutting: bool = False,
     max_rounds: int = 30,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
 ) -> BezierResult:
@@ -401,9 +505,11 @@ def bezier(
     ``radius`` from the blocked squares (cubes) and the border (:func:`uavplan.clearance`); the
     waypoints should keep it too (plan them with ``radius``), since the fallback is their
     polyline, and ``corner_cutting`` is then moot. ``threshold`` and ``unknown`` as for
-    :func:`uavplan.astar`."""
+    :func:`uavplan.astar`. ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
+    docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``
+    (the waypoints should keep them too: the fallback is their polyline)."""
     raw = _core.bezier(
-        _grid(grid, threshold, unknown),
+        _heights(_grid(grid, threshold, unknown), min_agl, ceiling),
         as_points("waypoints", waypoints),
         degree=integer("degree", degree, 0),
         spacing=real("spacing", spacing),
@@ -431,9 +537,13 @@ class Plan3D(_ReturnRate, Result):
     and ``turning_angle_deg`` are of ``path``, NaN when nothing was found. ``smoothing`` is the
     Bezier outcome, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
     pruning and smoothing wall time. ``seed`` is None for A*. ``work`` counts expansions (A*),
-    samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result."""
+    samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result.
+    ``min_height_above_ground`` (:func:`min_height_above_ground` on the grid as given) and
+    ``max_z`` are of ``path``; NaN when nothing was found or on a 2D grid."""
 
     method: str
+    min_height_above_ground: float
+    max_z: float
     raw_path: np.ndarray = field(repr=False)
     raw_length: float
     waypoints: np.ndarray = field(repr=False)
@@ -452,7 +562,7 @@ def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options:
     planner = {"astar": astar_adaptive, "rrt": rrt, "aco": aco}.get(method)
     if planner is None:
         raise ValueError(f"method: unknown planner {method!r}; accepted: {', '.join(METHODS)}")
-    taken = ("grid", "start", "goal", "seed", "threshold", "unknown")
+    taken = ("grid", "start", "goal", "seed", "min_agl", "ceiling", "threshold", "unknown")
     names = [p for p in inspect.signature(planner).parameters if p not in taken]
     unknown = sorted(set(options) - set(names))
     if unknown:
@@ -493,6 +603,8 @@ def plan_3d(
     degree: int = 3,
     spacing: float = 0.5,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -505,8 +617,34 @@ def plan_3d(
     Bezier curve too) keep Euclidean distance >= ``radius`` from the blocked squares (cubes) and
     the border (:func:`uavplan.clearance`); it needs ``corner_cutting=False``, and a start or
     goal closer than ``radius`` is a ValueError. Works on 2D and 3D grids. ``threshold`` and
-    ``unknown`` as for :func:`uavplan.astar` (the grid is converted once for every stage)."""
+    ``unknown`` as for :func:`uavplan.astar` (the grid is converted once for every stage).
+
+    ``min_agl`` (cells above the top face of the highest blocked voxel below, default 0) and
+    ``ceiling`` (the path's highest z, cells, default none) hold on the continuous final path:
+    the planner, the pruning and the smoothing run on the derived grid of heights, built once
+    (module docstring); 3D grids only, ``0 <= min_agl <= ceiling <= nz - 0.5``, and a start or
+    goal that violates them is a ValueError saying why. The result reports
+    ``min_height_above_ground`` and ``max_z`` of the final path."""
     g = _grid(grid, threshold, unknown)
+    derived = _heights(g, min_agl, ceiling, [("start", start), ("goal", goal)])
+    return _plan(derived, g, start, goal, method, seed, prune, smooth, degree, spacing, radius, options)
+
+
+def _plan(
+    g: OccupancyGrid,
+    ground: OccupancyGrid,
+    start: Sequence[int],
+    goal: Sequence[int],
+    method: str,
+    seed: int,
+    prune: bool,
+    smooth: bool,
+    degree: int,
+    spacing: float,
+    radius: float,
+    options: dict,
+) -> Plan3D:
+    """:func:`plan_3d` on the derived grid ``g``; heights are measured on ``ground``."""
     prune, smooth = flag("prune", prune), flag("smooth", smooth)
     radius = real("radius", radius)
     corner_cutting = bool(options.get("corner_cutting", False))
@@ -521,8 +659,11 @@ def plan_3d(
     path, smoothing = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting, radius)
     post = time.perf_counter() - clock
     found = len(raw) > 0
+    path = np.asarray(path, dtype=np.float64)
     return Plan3D(
         method=method,
+        min_height_above_ground=_height(ground, path) if found else math.nan,
+        max_z=_max_z(path) if found else math.nan,
         status=result.status,
         raw_path=frozen(raw),
         raw_length=path_length(raw) if found else math.nan,
@@ -548,9 +689,12 @@ class MissionResult(_ReturnRate, Result):
     the stitched ``waypoints`` and the final ``path`` (the whole route smoothed once, passing
     through every mission waypoint). ``status`` is "found" when every leg was; ``length`` and
     ``turning_angle_deg`` are of ``path``; the return-rate counters and times are summed over the
-    legs. Leg i used seed ``seed + i`` (RRT, ACO)."""
+    legs. Leg i used seed ``seed + i`` (RRT, ACO). ``min_height_above_ground`` and ``max_z``
+    are of ``path`` (as in :class:`Plan3D`), NaN unless found."""
 
     method: str
+    min_height_above_ground: float
+    max_z: float
     legs: tuple[Plan3D, ...] = field(repr=False)
     waypoints: np.ndarray = field(repr=False)
     smoothing: str
@@ -574,6 +718,8 @@ def mission_3d(
     degree: int = 3,
     spacing: float = 0.5,
     radius: float = 0.0,
+    min_agl: float = 0.0,
+    ceiling: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -585,16 +731,21 @@ def mission_3d(
     passes through every mission waypoint, with a continuous tangent there too. A leg that fails
     makes the mission's status that leg's status and leaves ``path`` empty. ``radius`` as for
     :func:`plan_3d`: every leg and the smoothed route keep it (every mission waypoint must keep
-    it too). Works in 2D too. ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
-    g = _grid(grid, threshold, unknown)
+    it too). Works in 2D too. ``threshold`` and ``unknown`` as for :func:`uavplan.astar`.
+    ``min_agl`` and ``ceiling`` as for :func:`plan_3d`, on every leg and the smoothed route (the
+    derived grid is built once); a waypoint that violates them is a ValueError naming its index
+    (``waypoints[2]: ...``) and why."""
+    ground = _grid(grid, threshold, unknown)
     seed = integer("seed", seed, 0, _SEED_LIMIT)
     radius = real("radius", radius)
     points = [tuple(p) for p in waypoints]
     if len(points) < 2:
         raise ValueError(f"waypoints: a mission needs at least 2 points (start and destination), got {len(points)}")
+    g = _heights(ground, min_agl, ceiling, [(f"waypoints[{i}]", p) for i, p in enumerate(points)])
     legs = []
     for i, (a, b) in enumerate(zip(points[:-1], points[1:])):
-        leg = plan_3d(g, a, b, method, seed=(seed + i) % _SEED_LIMIT, smooth=False, radius=radius, **options)
+        leg_seed = (seed + i) % _SEED_LIMIT
+        leg = _plan(g, ground, a, b, method, leg_seed, True, False, degree, spacing, radius, options)
         legs.append(leg)
         if not leg.found:
             break
@@ -605,12 +756,17 @@ def mission_3d(
         stitched = np.concatenate([legs[0].waypoints] + [leg.waypoints[1:] for leg in legs[1:]])
         path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting, radius)
         length, turning = path_length(path), turning_angle(path)
+        path = np.asarray(path, dtype=np.float64)
+        height, top = _height(ground, path), _max_z(path)
     else:
         stitched = np.zeros((0, g.ndim))
         path, smoothing, length, turning = stitched, "off", math.nan, math.nan
+        height, top = math.nan, math.nan
     post = time.perf_counter() - clock + sum(leg.post_s for leg in legs)
     return MissionResult(
         method=method,
+        min_height_above_ground=height,
+        max_z=top,
         status=status,
         legs=tuple(legs),
         waypoints=frozen(np.asarray(stitched, dtype=np.float64)),
