@@ -229,3 +229,15 @@ def test_violating_end_points_are_value_errors_naming_them():
             planner(GROUND, (0, 0, 2), (5, 5, 4), min_agl=1.0)
     r = plan_3d(GROUND, (0, 0, 4), (5, 5, 4), min_agl=2.0, ceiling=5.0)
     assert r.found and r.min_height_above_ground == pytest.approx(2.5) and r.max_z == pytest.approx(4.0)
+
+
+def test_occupancy_grid_with_heights():
+    column = OccupancyGrid(np.array([True, False, False, True, False, False, False, False]).reshape(1, 1, 8))
+    free = ~column.with_heights(1.2, 7.4).to_numpy()[0, 0]
+    # ceil(1.2) = 2 voxels above each blocked voxel; floor(7.4 - 0.5) = 6 is the highest free z.
+    assert free.tolist() == [False, False, False, False, False, False, True, False]
+    assert (column.with_heights().to_numpy() == column.to_numpy()).all()
+    with pytest.raises(TypeError, match="min_agl"):
+        column.with_heights("1")
+    with pytest.raises(TypeError, match="ceiling"):
+        plan_3d(GROUND, (0, 0, 5), (5, 5, 5), ceiling="3")
