@@ -157,8 +157,11 @@ def min_height_above_ground(grid: Any, path: Any) -> float:
     return min(heights) if heights else math.nan
 
 
-def _height(ground: OccupancyGrid, path: np.ndarray) -> float:
-    return min_height_above_ground(ground, path) if ground.ndim == 3 else math.nan
+def _height(g: OccupancyGrid, ground: OccupancyGrid, path: np.ndarray) -> float:
+    """The path's height above ``ground``, measured only where heights were asked for (``g``,
+    the derived grid, is not ``ground`` itself): measuring reads the whole grid, a cost a plain
+    query should not pay."""
+    return min_height_above_ground(ground, path) if g is not ground and ground.ndim == 3 else math.nan
 
 
 def _max_z(path: np.ndarray) -> float:
@@ -538,8 +541,9 @@ class Plan3D(_ReturnRate, Result):
     Bezier outcome, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
     pruning and smoothing wall time. ``seed`` is None for A*. ``work`` counts expansions (A*),
     samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result.
-    ``min_height_above_ground`` (:func:`min_height_above_ground` on the grid as given) and
-    ``max_z`` are of ``path``; NaN when nothing was found or on a 2D grid."""
+    ``min_height_above_ground`` (:func:`min_height_above_ground` on the grid as given; measured
+    when ``min_agl`` or ``ceiling`` was given) and ``max_z`` are of ``path``; NaN when nothing
+    was found, on a 2D grid, or (the height) when no height was asked for."""
 
     method: str
     min_height_above_ground: float
@@ -623,8 +627,10 @@ def plan_3d(
     ``ceiling`` (the path's highest z, cells, default none) hold on the continuous final path:
     the planner, the pruning and the smoothing run on the derived grid of heights, built once
     (module docstring); 3D grids only, ``0 <= min_agl <= ceiling <= nz - 0.5``, and a start or
-    goal that violates them is a ValueError saying why. The result reports
-    ``min_height_above_ground`` and ``max_z`` of the final path."""
+    goal that violates them is a ValueError saying why. The result reports ``max_z`` of the final
+    path and, when ``min_agl`` or ``ceiling`` is given, its ``min_height_above_ground`` (NaN
+    otherwise: measuring reads the whole grid; :func:`min_height_above_ground` measures any
+    path)."""
     g = _grid(grid, threshold, unknown)
     derived = _heights(g, min_agl, ceiling, [("start", start), ("goal", goal)])
     return _plan(derived, g, start, goal, method, seed, prune, smooth, degree, spacing, radius, options)
@@ -662,7 +668,7 @@ def _plan(
     path = np.asarray(path, dtype=np.float64)
     return Plan3D(
         method=method,
-        min_height_above_ground=_height(ground, path) if found else math.nan,
+        min_height_above_ground=_height(g, ground, path) if found else math.nan,
         max_z=_max_z(path) if found else math.nan,
         status=result.status,
         raw_path=frozen(raw),
@@ -757,7 +763,7 @@ def mission_3d(
         path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting, radius)
         length, turning = path_length(path), turning_angle(path)
         path = np.asarray(path, dtype=np.float64)
-        height, top = _height(ground, path), _max_z(path)
+        height, top = _height(g, ground, path), _max_z(path)
     else:
         stitched = np.zeros((0, g.ndim))
         path, smoothing, length, turning = stitched, "off", math.nan, math.nan
