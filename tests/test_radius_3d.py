@@ -13,7 +13,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from uavplan import clearance
-from uavplan.methods.terrain_3d import METHODS, aco, astar_adaptive, bezier, mission_3d, plan_3d, rrt
+from uavplan.methods.terrain_3d import (
+    METHODS,
+    aco,
+    astar_adaptive,
+    bezier,
+    mission_3d,
+    plan_3d,
+    rrt,
+)
 from uavplan.postprocess import prune_floyd
 
 SETTINGS = settings(deadline=None, max_examples=25, suppress_health_check=[HealthCheck.too_slow])
