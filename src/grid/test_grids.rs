@@ -9,3 +9,28 @@ pub(crate) fn grid2(n: usize, blocked: &[[usize; 2]]) -> OccupancyGrid {
     }
     OccupancyGrid::from_blocked(&[n, n], flags).expect("a square grid of n * n flags")
 }
+
+/// A seeded random grid of `shape` (each cell blocked with probability `percent` / 100) and up
+/// to `tries` random cell centres on it, each kept when `keep(grid, previous, point)` says so
+/// (`previous` is None for the first): the waypoints the smoothing proptests feed in.
+pub(crate) fn random_walk(
+    seed: u64,
+    shape: &[usize],
+    percent: u64,
+    tries: usize,
+    mut keep: impl FnMut(&OccupancyGrid, Option<[f64; 3]>, [f64; 3]) -> bool,
+) -> (OccupancyGrid, Vec<[f64; 3]>) {
+    let mut rng = crate::rng::Rng::new(seed);
+    let n: usize = shape.iter().product();
+    let flags: Vec<bool> = (0..n).map(|_| rng.next_u64() % 100 < percent).collect();
+    let grid = OccupancyGrid::from_blocked(shape, flags).expect("flags match the shape");
+    let dims = grid.dims();
+    let mut walk: Vec<[f64; 3]> = vec![];
+    for _ in 0..tries {
+        let c = [0, 1, 2].map(|k| (rng.next_u64() % dims[k] as u64) as f64);
+        if keep(&grid, walk.last().copied(), c) {
+            walk.push(c);
+        }
+    }
+    (grid, walk)
+}

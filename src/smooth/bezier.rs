@@ -403,6 +403,7 @@ mod tests {
     use super::*;
     use crate::grid::clearance::path_clearance;
     use crate::grid::line_of_sight;
+    use crate::grid::test_grids::random_walk;
     use proptest::prelude::*;
 
     fn derivative_at(ctrl: &[[f64; 3]], d: f64, end: bool) -> Vector3<f64> {
@@ -558,25 +559,10 @@ mod tests {
             spacing in 0.2f64..2.0,
             density in 0u64..25,
         ) {
-            let n = 16;
-            let mut x = seed | 1;
-            let mut rnd = move || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                x
-            };
-            let flags: Vec<bool> = (0..n * n).map(|_| rnd() % 100 < density).collect();
-            let grid = OccupancyGrid::from_blocked(&[n, n], flags).unwrap();
-            let mut w: Vec<[f64; 3]> = vec![];
-            for _ in 0..10 {
-                let c = [(rnd() % n as u64) as f64, (rnd() % n as u64) as f64, 0.0];
-                if !grid.is_blocked([c[0] as i64, c[1] as i64, 0])
-                    && w.last().is_none_or(|&p| p != c && line_of_sight(&grid, p, c, false))
-                {
-                    w.push(c);
-                }
-            }
+            let (grid, w) = random_walk(seed, &[16, 16], density, 10, |g, last, c| {
+                !g.is_blocked([c[0] as i64, c[1] as i64, 0])
+                    && last.is_none_or(|p| p != c && line_of_sight(g, p, c, false))
+            });
             prop_assume!(w.len() >= 2);
             let o = BezierOptions { degree, spacing, ..Default::default() };
             let s = bezier(&grid, &w, &o).unwrap();
@@ -648,27 +634,12 @@ mod tests {
             degree in 3usize..6,
             spacing in 0.3f64..1.5,
         ) {
-            let mut x = seed | 1;
-            let mut rnd = move || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                x
-            };
-            let shape: Vec<usize> = if three_d { vec![12, 12, 8] } else { vec![20, 18] };
-            let n: usize = shape.iter().product();
-            let flags: Vec<bool> = (0..n).map(|_| rnd() % 100 < density).collect();
-            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let shape: &[usize] = if three_d { &[12, 12, 8] } else { &[20, 18] };
             let test = SegmentTest::new(radius, false).unwrap();
-            let mut w: Vec<[f64; 3]> = vec![];
-            for _ in 0..30 {
-                let c = [0, 1, 2].map(|k| (rnd() % g.dims()[k] as u64) as f64);
-                let ok = path_clearance(&g, &[c]).unwrap() >= radius
-                    && w.last().is_none_or(|&p| p != c && test.passes(&g, p, c, 0.0));
-                if ok {
-                    w.push(c);
-                }
-            }
+            let (g, w) = random_walk(seed, shape, density, 30, |g, last, c| {
+                path_clearance(g, &[c]).unwrap() >= radius
+                    && last.is_none_or(|p| p != c && test.passes(g, p, c, 0.0))
+            });
             prop_assume!(w.len() >= 2);
             let o = BezierOptions { degree, spacing, radius, ..Default::default() };
             let s = bezier(&g, &w, &o).unwrap();

@@ -383,7 +383,7 @@ impl Curve {
 mod tests {
     use super::*;
     use crate::grid::line_of_sight;
-    use crate::grid::test_grids::grid2;
+    use crate::grid::test_grids::{grid2, random_walk};
     use proptest::prelude::*;
 
     fn close(a: [f64; 3], b: [f64; 3]) -> bool {
@@ -729,24 +729,10 @@ mod tests {
             samples in 1usize..12,
             cc in any::<bool>(),
         ) {
-            let mut x = seed | 1;
-            let mut rnd = move || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                x
-            };
-            let flags: Vec<bool> = (0..n * n).map(|_| rnd() % 100 < density).collect();
-            let g = OccupancyGrid::from_blocked(&[n, n], flags).unwrap();
-            let mut w: Vec<[f64; 3]> = vec![];
-            for _ in 0..12 {
-                let c = [(rnd() % n as u64) as f64, (rnd() % n as u64) as f64, 0.0];
-                let ok = !g.is_blocked([c[0] as i64, c[1] as i64, 0])
-                    && w.last().is_none_or(|&p| line_of_sight(&g, p, c, cc));
-                if ok {
-                    w.push(c);
-                }
-            }
+            let (g, w) = random_walk(seed, &[n, n], density, 12, |g, last, c| {
+                !g.is_blocked([c[0] as i64, c[1] as i64, 0])
+                    && last.is_none_or(|p| line_of_sight(g, p, c, cc))
+            });
             prop_assume!(w.len() >= 2);
             let o = BsplineOptions {
                 samples_per_segment: samples,
@@ -777,27 +763,11 @@ mod tests {
             samples in 2usize..10,
         ) {
             use crate::grid::clearance::path_clearance;
-            let mut x = seed | 1;
-            let mut rnd = move || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                x
-            };
-            let shape: Vec<usize> = if three_d { vec![10, 9, 8] } else { vec![20, 18] };
-            let n: usize = shape.iter().product();
-            let flags: Vec<bool> = (0..n).map(|_| rnd() % 100 < density).collect();
-            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let shape: &[usize] = if three_d { &[10, 9, 8] } else { &[20, 18] };
             let test = SegmentTest::new(radius, false).unwrap();
-            let mut w: Vec<[f64; 3]> = vec![];
-            for _ in 0..30 {
-                let c = [0, 1, 2].map(|k| (rnd() % g.dims()[k] as u64) as f64);
-                let ok = path_clearance(&g, &[c]).unwrap() >= radius
-                    && w.last().is_none_or(|&p| test.passes(&g, p, c, 0.0));
-                if ok {
-                    w.push(c);
-                }
-            }
+            let (g, w) = random_walk(seed, shape, density, 30, |g, last, c| {
+                path_clearance(g, &[c]).unwrap() >= radius && last.is_none_or(|p| test.passes(g, p, c, 0.0))
+            });
             prop_assume!(w.len() >= 2);
             let o = BsplineOptions {
                 samples_per_segment: samples,
