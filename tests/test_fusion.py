@@ -202,7 +202,7 @@ def test_no_collision_on_seeded_scenarios(size: int, kind: str, config: FusionCo
         assert r.collisions == 0, f"seed {r.seed}"
         assert r.iterations <= r.max_iterations
         assert r.found, f"seed {r.seed}: {r.status}"
-        assert r.min_clearance >= config.obstacle_margin - 1e-9
+        assert r.min_clearance_moving >= config.obstacle_margin - 1e-9
         assert r.min_clearance_cells > 0
         assert np.array_equal(r.path[-1], goal)
         check_flight(grid, r)
@@ -254,7 +254,7 @@ def check_radius_flights(grid: np.ndarray, corners, config: FusionConfig, scenar
         if r.collisions:
             collided.add(r.seed)
             continue
-        assert r.min_clearance >= config.obstacle_margin - 1e-9
+        assert r.min_clearance_moving >= config.obstacle_margin - 1e-9
         check_flight(grid, r)
     return len(results), sum(r.found for r in results), collided
 

@@ -71,6 +71,25 @@ def test_plot_path_reads_any_result_and_arrays(kind: str) -> None:
     np.testing.assert_allclose(line.get_xydata(), expected)
 
 
+def test_plot_path_draws_a_movingai_map_as_its_file_shows_it(tmp_path) -> None:
+    from uavplan.maps import load_movingai
+
+    text = "type octile\nheight 3\nwidth 4\nmap\n@...\n....\n...@\n"
+    (tmp_path / "m.map").write_text(text)
+    grid = load_movingai(tmp_path / "m.map")
+    assert grid[0, 0] and grid[3, 2]  # the file's first row is y = 0
+    down = plot_path(grid, [[1.0, 0.0], [2.0, 2.0]], y_axis="down")
+    bottom, top = down.get_ylim()
+    assert bottom > top  # y = 0 at the top, as in the file
+    image = down.images[0]
+    assert image.origin == "upper"
+    np.testing.assert_array_equal(image.get_array(), grid.T)  # row y of the image is file row y
+    up = plot_path(grid, [[1.0, 0.0]])
+    assert up.images[0].origin == "lower" and up.get_ylim()[0] < up.get_ylim()[1]
+    with pytest.raises(ValueError, match="y_axis"):
+        plot_path(grid, [[1.0, 0.0]], y_axis="north")
+
+
 def test_plot_path_without_a_path_draws_only_the_grid() -> None:
     grid = np.zeros((6, 5), dtype=bool)
     grid[3, :] = True

@@ -120,6 +120,7 @@ def polyline_optimise(
     safety_distance: float = 4.0,
     sample_interval: float = 0.25,
     clearance: float = 1.0,
+    radius: float = 0.0,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def segment_clearances(
     grid: _ArrayLike, path: npt.NDArray[np.float64], cap: float = ...

@@ -11,9 +11,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, get_args
+from functools import cached_property
+from typing import Any, Literal, TypeVar, get_args
 
 import numpy as np
+
+from . import _core
+from ._args import points
 
 __all__ = ["STATUSES", "PlanResult", "Result", "Status"]
 
@@ -23,14 +27,16 @@ ended without one); ``"budget_exhausted"``: the work budget (expansions, samples
 time limit where one was asked for) ran out first."""
 STATUSES: tuple[str, ...] = get_args(Status)
 
+_R = TypeVar("_R", bound="Result")
+
 
 @dataclass(frozen=True)
 class Result:
     """What every planner's result holds: ``status`` (:data:`Status`), ``path`` (the returned
     path, (N, d) in cell units, (0, d) when nothing was found), its ``length`` and total
     ``turning_angle_deg`` (the paper's metrics; NaN when nothing was found) and ``elapsed_s``
-    (the planner's own time). Subclasses add their own fields, and ``seed`` where the planner is
-    randomised."""
+    (the planner's own time), and ``min_clearance``, the returned path's exact clearance.
+    Subclasses add their own fields, and ``seed`` where the planner is randomised."""
 
     status: Status
     path: np.ndarray = field(repr=False)
@@ -47,6 +53,33 @@ class Result:
         """Whether a path from start to goal was found (``status == "found"``)."""
         return self.status == "found"
 
+    @cached_property
+    def min_clearance(self) -> float:
+        """Exact Euclidean distance (cells) from the continuous returned ``path`` to the blocked
+        squares (cubes) of the grid it was planned on and to that grid's outside:
+        :func:`uavplan.clearance` of the path, measured against the true obstacles (never an
+        inflation), so ``>= radius`` whenever a ``radius`` was asked for. NaN when the path is
+        empty. Computed on first access (it costs about path length x clearance^d) and kept."""
+        grid = self.__dict__.get("_grid")
+        if grid is None or not len(self.path):
+            return math.nan
+        return float(_core.clearance(grid, points("path", self.path)))
+
+    def __getstate__(self) -> dict:
+        # The grid stays behind (it can be large); min_clearance travels as a number.
+        state = dict(self.__dict__)
+        if state.pop("_grid", None) is not None:
+            state["min_clearance"] = self.min_clearance
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+
+    def _planned_on(self: _R, grid: Any) -> _R:
+        """Records the :class:`uavplan.OccupancyGrid` that ``min_clearance`` measures against."""
+        object.__setattr__(self, "_grid", grid)
+        return self
+
 
 @dataclass(frozen=True)
 class PlanResult(Result):
@@ -58,7 +91,9 @@ class PlanResult(Result):
     ``generated`` pushed ones; ``elapsed_s`` is measured inside Rust. ``length`` and
     ``turning_angle_deg`` are the paper's path metrics of ``path`` (NaN when nothing was found).
     ``fallback_used`` tells that the five-direction search failed and the full neighbourhood
-    found the result.
+    found the result. ``message`` says why nothing was found: the budget, an unreachable goal,
+    or, with a ``radius``, whether the radius blocked it (the goal is reachable at radius 0);
+    empty when found.
     """
 
     cost: float
@@ -66,9 +101,10 @@ class PlanResult(Result):
     generated: int
     fallback_used: bool = False
     memory_bytes: int = field(default=0, repr=False)
+    message: str = ""
 
     @classmethod
-    def _from_core(cls, raw: tuple) -> PlanResult:
+    def _from_core(cls, raw: tuple, grid: Any = None, message: str = "") -> PlanResult:
         status, path, cost, expanded, generated, elapsed_s, length, turning, fallback_used, memory_bytes = raw
         path.flags.writeable = False
         found = status == "found"
@@ -83,4 +119,5 @@ class PlanResult(Result):
             generated=generated,
             fallback_used=fallback_used,
             memory_bytes=memory_bytes,
-        )
+            message=message,
+        )._planned_on(grid)

@@ -42,8 +42,10 @@ def astar(
     "euclidean", "chebyshev" and "zero" (Dijkstra) never overestimate, so with ``weight=1`` the
     path is a shortest one; "manhattan" overestimates diagonal moves (it is not admissible with
     8/26 neighbours), so its path can be longer than the shortest. ``max_expansions`` bounds the work; reaching
-    it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
-    interpreter is released during the search.
+    it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``;
+    :attr:`PlanResult.message` says why (with a ``radius``: whether the radius blocked it, found
+    by one more search at radius 0). The interpreter is released during the search.
+    :attr:`PlanResult.min_clearance` is the path's exact clearance from the true obstacles.
 
     ``radius`` (cells) is a guarantee on the continuous path: every segment of the returned
     polyline keeps Euclidean distance >= ``radius`` from every blocked cell's square (cube) and
@@ -55,17 +57,11 @@ def astar(
     weightings then read the inflated grid.
     """
     _check_weight(weight)
-    raw = _core.search(
-        occupancy(grid, None, "astar", threshold, unknown),
-        start,
-        goal,
-        heuristic=heuristic,
-        weight=weight,
-        corner_cutting=corner_cutting,
-        max_expansions=max_expansions,
-        radius=real("radius", radius),
-    )
-    return PlanResult._from_core(raw)
+    grid = occupancy(grid, None, "astar", threshold, unknown)
+    options = dict(heuristic=heuristic, weight=weight, corner_cutting=corner_cutting, max_expansions=max_expansions)
+    radius = real("radius", radius)
+    raw = _core.search(grid, start, goal, radius=radius, **options)
+    return PlanResult._from_core(raw, grid, _why(raw, grid, start, goal, radius, options))
 
 
 def astar_many(
@@ -84,17 +80,32 @@ def astar_many(
     """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
     interpreter released. Options as for :func:`astar`."""
     _check_weight(weight)
-    raws = _core.search_many(
-        occupancy(grid, None, "astar_many", threshold, unknown),
-        starts,
-        goals,
-        heuristic=heuristic,
-        weight=weight,
-        corner_cutting=corner_cutting,
-        max_expansions=max_expansions,
-        radius=real("radius", radius),
-    )
-    return [PlanResult._from_core(r) for r in raws]
+    grid = occupancy(grid, None, "astar_many", threshold, unknown)
+    options = dict(heuristic=heuristic, weight=weight, corner_cutting=corner_cutting, max_expansions=max_expansions)
+    radius = real("radius", radius)
+    raws = _core.search_many(grid, starts, goals, radius=radius, **options)
+    return [
+        PlanResult._from_core(raw, grid, _why(raw, grid, s, g, radius, options)) for raw, s, g in zip(raws, starts, goals)
+    ]
+
+
+def _why(raw: tuple, grid: Any, start: Any, goal: Any, radius: float, options: dict) -> str:
+    """:attr:`PlanResult.message` of a finished search ``raw``; with a radius and no path, one
+    more search at radius 0 tells whether the radius blocked the goal."""
+    status, expanded = raw[0], raw[3]
+    if status == "budget_exhausted":
+        return f"max_expansions={options['max_expansions']} ran out after {expanded} expansions"
+    if status != "no_path":
+        return ""
+    if radius == 0.0:
+        return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}"
+    free = _core.search(grid, start, goal, **{**options, "max_expansions": None})
+    if free[0] == "found":
+        return (
+            f"radius={radius} blocked it: the goal {tuple(goal)} is reachable at radius 0 (cost {free[2]:.6g}), "
+            f"but every way passes closer than {radius} to an obstacle or the grid's border"
+        )
+    return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}, even at radius 0"
 
 
 def line_of_sight(

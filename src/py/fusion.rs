@@ -8,7 +8,7 @@ use crate::fusion::{
     plan_global, simulate_many, FusionConfig, FusionOutcome, GlobalPlan, Motion, MovingObstacle,
 };
 use crate::grid::ObstacleDistance;
-use crate::path::polyline::{polyline_optimise as optimise, PolylineOptions};
+use crate::path::polyline::{polyline_optimise_radius, PolylineOptions};
 use crate::search::Heuristic;
 use crate::CoreError;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -163,9 +163,10 @@ fn scenarios(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<MovingObstacle>>> {
         .collect()
 }
 
-/// The three stages of the polyline optimisation of an (N, 2) float64 path: (first, second, third).
+/// The three stages of the polyline optimisation of an (N, 2) float64 path: (first, second,
+/// third), every segment keeping exact clearance >= `radius`.
 #[pyfunction]
-#[pyo3(signature = (grid, path, safety_distance=4.0, sample_interval=0.25, clearance=1.0))]
+#[pyo3(signature = (grid, path, safety_distance=4.0, sample_interval=0.25, clearance=1.0, radius=0.0))]
 pub fn polyline_optimise<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
@@ -173,6 +174,7 @@ pub fn polyline_optimise<'py>(
     safety_distance: f64,
     sample_interval: f64,
     clearance: f64,
+    radius: f64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
@@ -187,7 +189,7 @@ pub fn polyline_optimise<'py>(
         sample_interval,
         clearance,
     };
-    let stages = py.detach(|| optimise(g, &pts, &opts))?;
+    let stages = py.detach(|| polyline_optimise_radius(g, &pts, &opts, radius))?;
     (
         rows_array(py, &stages.first, 2)?,
         rows_array(py, &stages.second, 2)?,

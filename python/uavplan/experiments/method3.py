@@ -492,7 +492,7 @@ def movingai_3d(
         raw = _core.search_many(
             grid, starts, goals, heuristic="euclidean", weighting="adaptive", w_max=2.0, w_min=1.0, max_iterations=beta
         )
-        adaptive = [PlanResult._from_core(r) for r in raw]
+        adaptive = [PlanResult._from_core(r, grid) for r in raw]
         adaptive_s = time.perf_counter() - clock
         clock = time.perf_counter()
         optimal = astar_many(grid, starts, goals, heuristic="octile")

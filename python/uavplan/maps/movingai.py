@@ -45,7 +45,8 @@ def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
 
     A `.map` grid (header `type octile`) gives shape (width, height) indexed [x, y]: the file's
     first grid row (just after `map`) is y = 0 and the character at column x of a row is cell
-    [x, y], as in the `.scen` coordinates (so the array is the file's text transposed); a `.3dmap`
+    [x, y], as in the `.scen` coordinates (so the array is the file's text transposed; draw it with
+    ``uavplan.plot.plot_path(grid, path, y_axis="down")`` to see it as the file shows it); a `.3dmap`
     voxel list (header `voxel X Y Z`) gives shape (X, Y, Z) indexed [x, y, z]. The format is told
     by the header line.
     """

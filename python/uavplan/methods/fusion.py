@@ -33,7 +33,7 @@ from typing import Any, Literal, Optional, Union
 import numpy as np
 
 from .. import _core
-from .._args import occupancy
+from .._args import occupancy, real
 from .._core import OccupancyGrid
 from ..metrics import turning_angle
 from ..result import Result
@@ -96,7 +96,7 @@ class FusionConfig:
     (:attr:`FusionResult.min_clearance_cells` is then that clearance). Start and goal need clearance
     >= r (else ValueError naming them). Moving obstacles count surface to surface: the UAV's
     disc of radius r collides with an obstacle of radius rho when their centres come closer than
-    r + rho, and ``safety_threshold``, ``obstacle_margin`` and ``min_clearance`` are distances
+    r + rho, and ``safety_threshold``, ``obstacle_margin`` and ``min_clearance_moving`` are distances
     between the two surfaces.
     """
 
@@ -262,8 +262,9 @@ class FusionResult(Result):
         return float(self.times[-1]) if self.found else math.nan
 
     @property
-    def min_clearance(self) -> float:
-        """Smallest distance to any moving obstacle's surface (inf without obstacles)."""
+    def min_clearance_moving(self) -> float:
+        """Smallest distance to any moving obstacle's surface (inf without obstacles);
+        ``min_clearance`` is the trajectory's clearance from the static grid."""
         return float(self.min_clearance_obstacles.min()) if len(self.min_clearance_obstacles) else math.inf
 
 
@@ -279,7 +280,15 @@ class FieldSample:
 
 
 def polyline_optimise(
-    grid: Any, path: Any, *, safety_distance: float = 4.0, sample_interval: float = 0.25, clearance: float = 1.0
+    grid: Any,
+    path: Any,
+    *,
+    safety_distance: float = 4.0,
+    sample_interval: float = 0.25,
+    clearance: float = 1.0,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> np.ndarray:
     """Method 2's three-stage polyline optimisation of a collision-free 2D path (N, 2), e.g. an
     A* grid path. Stage 1 drops nodes closer than ``safety_distance`` to the last kept node
@@ -291,20 +300,47 @@ def polyline_optimise(
     nearest blocked square) of the output is nowhere below the input's minimum of it (so an input
     that keeps ``clearance`` gives an output that does). Raises ValueError when an input segment
     already collides.
+
+    ``radius`` (cells, the UAV's; see :func:`uavplan.astar`): every input segment must keep exact
+    :func:`uavplan.clearance` >= ``radius`` (a path of ``astar(..., radius=radius)`` does; else
+    ValueError), and every segment of every stage keeps it. ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar`.
     """
-    return polyline_stages(grid, path, safety_distance=safety_distance, sample_interval=sample_interval, clearance=clearance)[2]
+    return polyline_stages(
+        grid,
+        path,
+        safety_distance=safety_distance,
+        sample_interval=sample_interval,
+        clearance=clearance,
+        radius=radius,
+        threshold=threshold,
+        unknown=unknown,
+    )[2]
 
 
 def polyline_stages(
-    grid: Any, path: Any, *, safety_distance: float = 4.0, sample_interval: float = 0.25, clearance: float = 1.0
+    grid: Any,
+    path: Any,
+    *,
+    safety_distance: float = 4.0,
+    sample_interval: float = 0.25,
+    clearance: float = 1.0,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The path after each of the three stages of :func:`polyline_optimise` (the last is its
-    result)."""
+    result); options as there."""
     arr = np.asarray(path, dtype=np.float64)
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise ValueError(f"path: expected an (N, 2) array of points, got shape {arr.shape}")
     stages = _core.polyline_optimise(
-        _grid(grid), np.ascontiguousarray(arr), float(safety_distance), float(sample_interval), float(clearance)
+        _grid(grid, threshold, unknown),
+        np.ascontiguousarray(arr),
+        real("safety_distance", safety_distance),
+        real("sample_interval", sample_interval),
+        real("clearance", clearance),
+        real("radius", radius),
     )
     return tuple(_frozen(s) for s in stages)
 
@@ -315,23 +351,35 @@ def apf_field(
     target: Sequence[float],
     obstacles: Any = (),
     config: FusionConfig = FusionConfig(),
+    *,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
 ) -> FieldSample:
     """The field of ``config`` at ``q``: attraction to ``target``, repulsion from the nearest
-    blocked cell and from moving discs ``obstacles`` ((K, 3) array-like of x, y, radius)."""
+    blocked cell and from moving discs ``obstacles`` ((K, 3) array-like of x, y, radius).
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     obs = np.asarray(obstacles, dtype=np.float64).reshape(-1, 3) if len(obstacles) else np.zeros((0, 3))
-    u, f, att, rep = _core.apf_field(_grid(grid), q, target, np.ascontiguousarray(obs), config)
+    u, f, att, rep = _core.apf_field(_grid(grid, threshold, unknown), q, target, np.ascontiguousarray(obs), config)
     return FieldSample(float(u), f, att, rep)
 
 
-def segment_clearances(grid: Any, path: Any, cap: float = math.inf) -> np.ndarray:
+def segment_clearances(
+    grid: Any,
+    path: Any,
+    cap: float = math.inf,
+    *,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> np.ndarray:
     """Exact distance from each segment of an (N, 2) polyline to the nearest blocked cell's
     square (cell ``c`` is the unit square centred on ``c``; 0 when a segment touches one),
     capped at ``cap``: an (N - 1,) array, or (1,) for a single point. The map border is not an
-    obstacle here."""
+    obstacle here (:func:`uavplan.clearance` counts it: that is what ``radius=`` guarantees).
+    ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     arr = np.asarray(path, dtype=np.float64)
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise ValueError(f"path: expected an (N, 2) array of points, got shape {arr.shape}")
-    return _core.segment_clearances(_grid(grid), np.ascontiguousarray(arr), float(cap))
+    return _core.segment_clearances(_grid(grid, threshold, unknown), np.ascontiguousarray(arr), real("cap", cap))
 
 
 def global_plan(
@@ -345,8 +393,9 @@ def global_plan(
 ) -> GlobalPlan:
     """Steps 2 and 3 alone: the global search and the optimised polyline. ``threshold`` and
     ``unknown`` as for :func:`uavplan.astar`."""
-    raw_plan, _ = _core.fusion_run(_grid(grid, threshold, unknown), start, goal, [], _config(config))
-    return _plan(raw_plan)
+    occupancy = _grid(grid, threshold, unknown)
+    raw_plan, _ = _core.fusion_run(occupancy, start, goal, [], _config(config))
+    return _plan(raw_plan)._planned_on(occupancy)
 
 
 def run_fusion(
@@ -398,8 +447,10 @@ def run_fusion_many(
         raise ValueError(f"seeds: expected one per scenario ({len(scenarios)}), got {len(seeds)}")
     occupancy = _grid(grid, threshold, unknown)
     raw_plan, outcomes = _core.fusion_run(occupancy, start, goal, [[o._spec() for o in s] for s in scenarios], config)
-    plan = _plan(raw_plan)
-    return [_result(raw, plan, s, config, seed) for raw, s, seed in zip(outcomes, scenarios, seeds)]
+    plan = _plan(raw_plan)._planned_on(occupancy)
+    return [
+        _result(raw, plan, s, config, seed)._planned_on(occupancy) for raw, s, seed in zip(outcomes, scenarios, seeds)
+    ]
 
 
 def random_obstacles(

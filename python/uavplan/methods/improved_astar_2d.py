@@ -121,7 +121,7 @@ def traditional_2d(
     that clearance). ``threshold`` and ``unknown`` as for :func:`uavplan.astar`."""
     occupancy = _occupancy(grid, threshold, unknown)
     search = astar(occupancy, start, goal, heuristic=heuristic, corner_cutting=corner_cutting, radius=radius)
-    return _assemble("traditional", search, None, None, 0.0, 0.0)
+    return _assemble("traditional", occupancy, search, None, None, 0.0, 0.0)
 
 
 def improved_2d(
@@ -168,7 +168,7 @@ def improved_2d(
         neighborhood=("five_strict" if strict else "five") if five_direction else "full",
         radius=real("radius", radius),
     )
-    search = PlanResult._from_core(raw)
+    search = PlanResult._from_core(raw, occupancy)
     pruned = smoothed = None
     prune_s = smooth_s = 0.0
     if search.found and prune:
@@ -185,7 +185,7 @@ def improved_2d(
             radius=radius,
         )
         smooth_s = time.perf_counter() - clock
-    return _assemble("improved", search, pruned, smoothed, prune_s, smooth_s)
+    return _assemble("improved", occupancy, search, pruned, smoothed, prune_s, smooth_s)
 
 
 def goal_angle(offset: Sequence[float]) -> float:
@@ -237,6 +237,7 @@ def _occupancy(grid: Any, threshold: Optional[float], unknown: Optional[str]) ->
 
 def _assemble(
     method: str,
+    occupancy: OccupancyGrid,
     search: PlanResult,
     pruned: Optional[np.ndarray],
     smoothed: Optional[SmoothResult],
@@ -275,4 +276,4 @@ def _assemble(
         pruned=pruned,
         smooth=smoothed,
         metrics=metrics,
-    )
+    )._planned_on(occupancy)

@@ -199,7 +199,8 @@ def astar_adaptive(
     ``radius`` along every segment). ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
     docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``;
     a start or goal that violates them is a ValueError saying why."""
-    g = _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)])
+    ground = _grid(grid, threshold, unknown)
+    g = _heights(ground, min_agl, ceiling, [("start", start), ("goal", goal)])
     raw = _core.search(
         g,
         start,
@@ -212,7 +213,7 @@ def astar_adaptive(
         corner_cutting=flag("corner_cutting", corner_cutting),
         radius=real("radius", radius),
     )
-    return PlanResult._from_core(raw)
+    return PlanResult._from_core(raw, ground)
 
 
 def astar_return_counts(result: PlanResult, ndim: int) -> tuple[int, int]:
@@ -294,7 +295,8 @@ def rrt(
     docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``
     (samples are still drawn from the whole box).
     """
-    g = _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)])
+    ground = _grid(grid, threshold, unknown)
+    g = _heights(ground, min_agl, ceiling, [("start", start), ("goal", goal)])
     if step is None:
         step = 0.04 * max(g.shape)
     raw = _core.rrt(
@@ -326,7 +328,7 @@ def rrt(
         seed=seed_used,
         stopped_by=stopped_by,
         memory_bytes=memory,
-    )
+    )._planned_on(ground)
 
 
 def _metrics(status: str, path: np.ndarray) -> dict[str, float]:
@@ -405,8 +407,9 @@ def aco(
     the ants walk on the exact inflation without corner cutting, so every move keeps
     ``radius``. ``min_agl`` and ``ceiling`` (cells, 3D grids) run it on the derived grid of heights (module
     docstring), so the path keeps ``min_agl`` above the ground below and stays below ``ceiling``."""
+    ground = _grid(grid, threshold, unknown)
     raw = _core.aco(
-        _heights(_grid(grid, threshold, unknown), min_agl, ceiling, [("start", start), ("goal", goal)]),
+        _heights(ground, min_agl, ceiling, [("start", start), ("goal", goal)]),
         start,
         goal,
         ants=integer("ants", ants, 1, 2**32),
@@ -441,7 +444,7 @@ def aco(
         seed=seed_used,
         stopped_by=stopped_by,
         memory_bytes=memory,
-    )
+    )._planned_on(ground)
 
 
 # --- Bezier ---------------------------------------------------------------------------------
@@ -686,7 +689,7 @@ def _plan(
         work=work,
         memory_bytes=memory,
         planner=result,
-    )
+    )._planned_on(ground)
 
 
 @dataclass(frozen=True)
@@ -785,4 +788,4 @@ def mission_3d(
         elapsed_s=sum(leg.elapsed_s for leg in legs),
         post_s=post,
         seed=None if method == "astar" else seed,
-    )
+    )._planned_on(ground)

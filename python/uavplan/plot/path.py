@@ -8,19 +8,31 @@ import numpy as np
 __all__ = ["plot_path"]
 
 
-def plot_path(grid: Any, result_or_path: Any, *, ax: Any = None, title: str | None = None, label: str | None = None) -> Any:
-    """Draws a 2D ``grid`` (blocked cells dark, x right, y up) and a path on it with its start
-    and goal: any planner's result (its ``path``; nothing drawn when it is empty) or an (N, 2)
-    array. Returns the axes."""
+def plot_path(
+    grid: Any,
+    result_or_path: Any,
+    *,
+    ax: Any = None,
+    title: str | None = None,
+    label: str | None = None,
+    y_axis: str = "up",
+) -> Any:
+    """Draws a 2D ``grid`` (blocked cells dark, x right) and a path on it with its start and goal:
+    any planner's result (its ``path``; nothing drawn when it is empty) or an (N, 2) array.
+    ``y_axis="up"`` (default: +y is north) or ``"down"``: y = 0 at the top, as a MovingAI ``.map``
+    file or an image shows its first row. Returns the axes."""
     import matplotlib.pyplot as plt
 
+    if y_axis not in ("up", "down"):
+        raise ValueError(f"y_axis: expected 'up' or 'down', got {y_axis!r}")
     cells = np.asarray(grid.to_numpy() if hasattr(grid, "to_numpy") else grid) != 0
     if cells.ndim != 2:
         raise ValueError(f"grid: plot_path draws 2D grids [x, y], got shape {cells.shape}")
     path = _points(result_or_path)
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 5 * cells.shape[1] / max(cells.shape[0], 1)))
-    ax.imshow(cells.T, origin="lower", cmap="Greys", vmin=0, vmax=1.4, interpolation="nearest")
+    origin = "lower" if y_axis == "up" else "upper"
+    ax.imshow(cells.T, origin=origin, cmap="Greys", vmin=0, vmax=1.4, interpolation="nearest")
     if len(path):
         ax.plot(*path.T, "-", color="tab:orange", lw=1.4, label=label or "path")
         ax.plot(*path[0], "o", color="tab:green", ms=6, label="start")
