@@ -3,6 +3,7 @@
 //! compiled only with the "python" feature.
 pub mod error;
 pub mod field;
+pub mod flight;
 pub mod fusion;
 pub mod grid;
 pub mod path;

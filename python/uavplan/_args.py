@@ -34,6 +34,22 @@ def real(what: str, value: Any) -> float:
         return math.inf if value > 0 else -math.inf
 
 
+def finite(what: str, value: Any) -> float:
+    """``value`` as a finite float (``real`` and not inf or NaN)."""
+    v = real(what, value)
+    if not math.isfinite(v):
+        raise ValueError(f"{what}: expected a finite number, got {value!r}")
+    return v
+
+
+def positive(what: str, value: Any) -> float:
+    """``value`` as a finite float > 0."""
+    v = real(what, value)
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{what}: expected a finite number > 0, got {value!r}")
+    return v
+
+
 def flag(what: str, value: Any) -> bool:
     """``value`` as a bool: only True or False (Python or NumPy)."""
     if not isinstance(value, (bool, np.bool_)):

@@ -12,6 +12,7 @@ __all__ = [
     "apf_field",
     "bezier",
     "bspline",
+    "check_limits",
     "clearance",
     "fusion_run",
     "line_of_sight",
@@ -26,6 +27,7 @@ __all__ = [
     "search_many",
     "segment_clearances",
     "squared_distance_to_obstacles",
+    "time_parametrize",
     "turning_angle",
     "validate_fusion_config",
 ]
@@ -197,3 +199,24 @@ def bezier(
     max_rounds: int = 30,
     radius: float = 0.0,
 ) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float, float]: ...
+
+# Flight (uavplan.flight wraps these). vehicle = (max_speed, max_accel, max_climb_rate,
+# max_descent_rate, max_lateral_accel | None, min_turn_radius | None, min_speed); violations are
+# (index, limit name, value, bound).
+_Limits: TypeAlias = tuple[float, float, float, float, Optional[float], Optional[float], float]
+_Violations: TypeAlias = list[tuple[int, str, float, float]]
+
+def time_parametrize(
+    path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: float
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    float,
+    _Violations,
+]: ...
+def check_limits(
+    path: npt.NDArray[np.float64], vehicle: _Limits, t: Optional[npt.NDArray[np.float64]] = None
+) -> _Violations: ...

@@ -1,6 +1,7 @@
 //! The binding layer, the only code that knows about Python: extract and validate arguments,
 //! release the interpreter around the core, convert results into NumPy arrays.
 mod convert;
+mod flight;
 mod fusion;
 mod geometry;
 mod grid;
@@ -47,5 +48,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fusion::fusion_run, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::validate_fusion_config, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::segment_clearances, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::time_parametrize, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::check_limits, m)?)?;
     Ok(())
 }

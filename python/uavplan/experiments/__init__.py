@@ -7,10 +7,11 @@
   traditional against improved potential fields.
 - :mod:`.method3`: Tables 8-11, their claims, the adaptive weight's beta, the MovingAI 3D
   optima, the 500^3 performance.
+- :mod:`.mission`: beyond the paper, from a ROS map or an OctoMap to mission files.
 - :mod:`.table`: the :class:`Table` every experiment returns, run settings, progress;
   :mod:`.claims`: the paper's claims and their verdicts; :mod:`.runner`: the runner.
 """
-from . import claims, method1, method2, method3, runner, table
+from . import claims, method1, method2, method3, mission, runner, table
 from .claims import Claim, claims_markdown, load_claims, verdict
 from .method1 import ablation, best_of, statistics, table1, table2, table3
 from .method2 import table4, table5, table6, table7
@@ -35,6 +36,7 @@ __all__ = [
     "method1",
     "method2",
     "method3",
+    "mission",
     "reproduce",
     "runner",
     "statistics",

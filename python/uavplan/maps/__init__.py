@@ -1,23 +1,40 @@
 """Maps in and out: the MovingAI benchmark readers (:mod:`.movingai`), the 2D block maps of
-methods 1 and 2 (:mod:`.blocks`) and the 3D terrain of method 3 (:mod:`.terrain`)."""
-from . import blocks, movingai, terrain
+methods 1 and 2 (:mod:`.blocks`), the 3D terrain of method 3 (:mod:`.terrain`), and the maps
+robots produce: ROS ``map_server`` maps (:mod:`.ros`), OctoMap files (:mod:`.octomap`) and
+elevation models (:mod:`.elevation`). Those three need extras (``ros``, ``octomap``, ``dem``),
+imported when called."""
+from . import blocks, elevation, movingai, octomap, ros, terrain
 from .blocks import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
+from .elevation import Dem, TerrainMap, load_dem, terrain_from_heights
 from .movingai import Scenario, load_movingai, load_movingai_scenarios, movingai_dir
+from .octomap import OctoMap, load_octomap
+from .ros import RosMap, load_ros_map
 from .terrain import paper_3d, paper_3d_queries, paper_3d_surface
 
 __all__ = [
+    "Dem",
+    "OctoMap",
     "PAPER_KINDS",
     "PAPER_SIZES",
+    "RosMap",
     "Scenario",
+    "TerrainMap",
     "blocks",
+    "elevation",
+    "load_dem",
     "load_movingai",
     "load_movingai_scenarios",
+    "load_octomap",
+    "load_ros_map",
     "movingai",
     "movingai_dir",
+    "octomap",
     "paper_2d",
     "paper_3d",
     "paper_3d_queries",
     "paper_3d_surface",
     "random_2d",
+    "ros",
     "terrain",
+    "terrain_from_heights",
 ]

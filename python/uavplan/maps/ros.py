@@ -1,0 +1,146 @@
+"""ROS 2D occupancy maps (``map_server`` / nav2 format: a YAML file and its PGM or PNG image).
+
+Pixels are read as nav2's ``map_io`` reads them: the shade is the mean of the colour channels
+(in ``trinary`` mode the alpha channel joins the mean when the image has one) over the image's
+maximum value; the occupancy is ``1 - shade`` (``shade`` with ``negate``). ``trinary``:
+occupancy > ``occupied_thresh`` is occupied (100), < ``free_thresh`` free (0), anything between
+unknown (-1). ``scale``: a pixel that is not opaque is unknown, then the same thresholds, and in
+between the linear 0..100 value ``rint((p - free) / (occupied - free) * 100)``. ``raw``: the
+pixel value itself (``round(shade * 255)``), unknown unless in 0..100. Image row 0 is the top
+of the map (the largest y). Images are read with Pillow and the YAML with PyYAML (the ``ros``
+extra).
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Union
+
+import numpy as np
+
+from ..geo import MapFrame
+
+__all__ = ["RosMap", "load_ros_map"]
+
+MODES = ("trinary", "scale", "raw")
+_REQUIRED = ("image", "resolution", "origin", "occupied_thresh", "free_thresh", "negate")
+
+
+@dataclass(frozen=True)
+class RosMap:
+    """A ROS map read by :func:`load_ros_map`. ``grid`` (bool, indexed ``[x, y]``, y up): the
+    cells to plan on, occupied ones blocked, unknown ones blocked too unless the map was loaded
+    with ``unknown_as_free=True``; ``occupancy`` (int8 ``[x, y]``): the ROS values, -1 unknown
+    and 0..100 (``uavplan.OccupancyGrid(m.occupancy, threshold=t, unknown=...)`` re-reads it at
+    another threshold); ``frame``: its :class:`uavplan.geo.MapFrame` (``resolution``, the
+    ``origin`` x, y and yaw of the YAML); ``mode`` and ``image`` (the image file read)."""
+
+    grid: np.ndarray = field(repr=False)
+    occupancy: np.ndarray = field(repr=False)
+    frame: MapFrame
+    mode: str
+    image: Path
+
+    @property
+    def unknown(self) -> np.ndarray:
+        """Where the map says nothing (occupancy -1), indexed ``[x, y]``."""
+        return self.occupancy < 0
+
+
+def load_ros_map(yaml_path: Union[str, os.PathLike[str]], *, unknown_as_free: bool = False) -> RosMap:
+    """Reads a ``map_server`` YAML and its image (relative to the YAML unless absolute) into a
+    :class:`RosMap` indexed ``[x, y]``: image column x is x, image row 0 (the top) is the largest
+    y. Missing keys, a bad ``mode`` or thresholds and a missing image are errors naming the file
+    and the key."""
+    import yaml  # the ros extra
+
+    path = Path(yaml_path)
+    if not path.is_file():
+        raise FileNotFoundError(f"yaml_path: no such file {str(path)!r}")
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise ValueError(f"{path}: not a YAML file ({e})") from None
+    if not isinstance(doc, dict):
+        raise ValueError(f"{path}: expected a mapping of map_server keys, got {type(doc).__name__}")
+    missing = [k for k in _REQUIRED if k not in doc]
+    if missing:
+        raise ValueError(f"{path}: missing key(s) {', '.join(missing)} (a map_server YAML needs {', '.join(_REQUIRED)})")
+    mode = doc.get("mode", "trinary")
+    if mode not in MODES:
+        raise ValueError(f"{path}: mode must be one of {', '.join(MODES)}, got {mode!r}")
+    origin = doc["origin"]
+    if not isinstance(origin, list) or len(origin) != 3:
+        raise ValueError(f"{path}: origin must be [x, y, yaw], got {origin!r}")
+    occupied, free = (_number(path, k, doc[k]) for k in ("occupied_thresh", "free_thresh"))
+    if not 0.0 <= free < occupied <= 1.0:
+        raise ValueError(f"{path}: expected 0 <= free_thresh < occupied_thresh <= 1, got {free} and {occupied}")
+    negate = doc["negate"]
+    if negate not in (0, 1, True, False):
+        raise ValueError(f"{path}: negate must be 0 or 1, got {negate!r}")
+    frame = MapFrame(
+        _number(path, "resolution", doc["resolution"]),
+        origin=(_number(path, "origin", origin[0]), _number(path, "origin", origin[1])),
+        yaw_deg=math.degrees(_number(path, "origin", origin[2])),
+    )
+    image = Path(doc["image"])
+    if not image.is_absolute():
+        image = path.parent / image
+    if not image.is_file():
+        raise FileNotFoundError(f"{path}: image {str(image)!r} does not exist")
+    values = _occupancy(image, mode, bool(negate), occupied, free)
+    occupancy = np.ascontiguousarray(values[::-1].T)
+    grid = occupancy == 100
+    if not unknown_as_free:
+        grid |= occupancy < 0
+    return RosMap(grid=_frozen(grid), occupancy=_frozen(occupancy), frame=frame, mode=mode, image=image)
+
+
+def _number(path: Path, key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{path}: {key} must be a finite number, got {value!r}")
+    return float(value)
+
+
+def _occupancy(image: Path, mode: str, negate: bool, occupied: float, free: float) -> np.ndarray:
+    """The ROS values (int8, image rows and columns) of every pixel, as nav2's map_io computes them."""
+    from PIL import Image, UnidentifiedImageError  # the ros extra
+
+    try:
+        with Image.open(image) as img:
+            img.load()
+            bands = img.getbands()
+            pixels = np.asarray(img)
+            mode_name = img.mode
+    except UnidentifiedImageError:
+        raise ValueError(f"image: {str(image)!r} is not an image Pillow can read") from None
+    top = 65535.0 if mode_name.startswith("I;16") or pixels.dtype == np.uint16 else 255.0
+    pixels = pixels.astype(np.float64).reshape(pixels.shape[0], pixels.shape[1], -1)
+    alpha = pixels[:, :, bands.index("A")] if "A" in bands else None
+    colour = pixels[:, :, [i for i, b in enumerate(bands) if b != "A"]]
+    if colour.shape[2] == 1:
+        colour = np.repeat(colour, 3, axis=2)  # grey is r = g = b, as map_io averages three channels
+    channels = colour if alpha is None or mode != "trinary" else np.concatenate([colour, alpha[:, :, None]], axis=2)
+    shade = channels.mean(axis=2) / top
+    occ = shade if negate else 1.0 - shade
+    out = np.full(shade.shape, -1, dtype=np.int8)
+    if mode == "raw":
+        value = np.round(shade * 255.0)
+        inside = (value >= 0) & (value <= 100)
+        out[inside] = value[inside].astype(np.int8)
+        return out
+    out[occ > occupied] = 100
+    out[occ < free] = 0
+    if mode == "scale":
+        between = (occ <= occupied) & (occ >= free)
+        out[between] = np.rint((occ[between] - free) / (occupied - free) * 100.0).astype(np.int8)
+        if alpha is not None:
+            out[alpha < top] = -1
+    return out
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a

@@ -1,0 +1,77 @@
+"""Figures of a flight: the trajectory's speed profile against the vehicle's limits, and the
+mission drawn on its map (metres, map frame; a 3D map seen from above).
+
+matplotlib is imported inside the functions only, so ``import uavplan`` never needs it.
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ..experiments.mission import Flight
+    from ..flight import Trajectory
+
+__all__ = ["flight_figure", "plot_mission", "plot_speed_profile"]
+
+
+def plot_speed_profile(trajectory: Trajectory, *, ax: Any = None, title: str | None = None) -> Any:
+    """Speed (m/s) over time with the vehicle's ``max_speed`` (and ``min_speed`` when set), and
+    the vertical speed where the path climbs or descends; returns the axes."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3))
+    v = trajectory.vehicle
+    ax.plot(trajectory.t, trajectory.speed, color="tab:blue", lw=1.5, label="speed")
+    ax.axhline(v.max_speed, color="tab:red", ls="--", lw=1, label="max_speed")
+    if v.min_speed > 0:
+        ax.axhline(v.min_speed, color="tab:orange", ls="--", lw=1, label="min_speed")
+    climb = trajectory.velocity[:, 2]
+    if np.abs(climb).max() > 0:
+        ax.plot(trajectory.t, climb, color="tab:green", lw=1, label="vertical speed")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("m/s")
+    ax.set_title(title or f"{trajectory.duration:.1f} s over {trajectory.length:.1f} m")
+    ax.legend(loc="lower right", fontsize=7)
+    return ax
+
+
+def plot_mission(flight: Flight, *, ax: Any = None, title: str | None = None) -> Any:
+    """The map (blocked dark; a 3D map as the share of blocked voxels per column), the
+    trajectory and the mission's waypoints, in metres of the map frame; returns the axes."""
+    import matplotlib.pyplot as plt
+
+    grid = np.asarray(flight.grid)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 7 * grid.shape[1] / grid.shape[0] + 0.5))
+    frame = flight.frame
+    lo = np.asarray(frame.origin[:2])
+    extent = (lo[0], lo[0] + grid.shape[0] * frame.resolution, lo[1], lo[1] + grid.shape[1] * frame.resolution)
+    shade = grid.mean(axis=2) if grid.ndim == 3 else grid.astype(float)
+    ax.imshow(shade.T, origin="lower", extent=extent, cmap="Greys", vmin=0, vmax=1.3, interpolation="nearest")
+    track = frame.to_metres(flight.trajectory.cells)
+    ax.plot(track[:, 0], track[:, 1], color="tab:red", lw=1.5, label="trajectory")
+    marks = frame.to_metres(flight.waypoints)
+    ax.plot(marks[:, 0], marks[:, 1], "o", color="tab:blue", ms=4, label="mission waypoints")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right", fontsize=7)
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def flight_figure(flight: Flight, *, title: str | None = None) -> Any:
+    """The mission on its map above its speed profile; returns the figure."""
+    import matplotlib.pyplot as plt
+
+    grid = np.asarray(flight.grid)
+    ratio = grid.shape[1] / grid.shape[0]
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 8 * ratio + 3), gridspec_kw={"height_ratios": [8 * ratio, 3]})
+    plot_mission(flight, ax=top, title=title)
+    plot_speed_profile(flight.trajectory, ax=bottom)
+    fig.tight_layout()
+    return fig

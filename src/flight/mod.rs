@@ -1,0 +1,4 @@
+//! Flight: turning a path into a trajectory a vehicle can fly.
+pub mod speed_profile;
+
+pub use speed_profile::{check, time_parametrize, LimitKind, Limits, Profile, Violation};

@@ -1,0 +1,586 @@
+//! The fastest speed profile along a fixed path within a vehicle's limits, and the check of
+//! those limits on any timed or untimed path.
+//!
+//! The path is flown along the polyline through its points (metres). It is resampled so that no
+//! piece is longer than `max_step`, every piece flown at constant tangential acceleration (v^2
+//! linear in arc length). Where the polyline turns, the curvature is that of the circle through
+//! the point and the neighbouring turning points (`turn_curvature`; exact for samples of a
+//! circle), the curvature of the curve the samples stand for: pass a densely
+//! sampled smooth path such as the B-spline's or Bezier's, whose chords stay within the
+//! smoother's deviation bound of the curve; a turn of 90 degrees or more is a stop. Speed limits per point: `max_speed`, sqrt(max_lateral_accel / curvature), and on every
+//! piece climbing (descending) at slope dz/ds, max_climb_rate (max_descent_rate) / |dz/ds|. The
+//! profile is the classic forward-backward pass (Bobrow, Dubowsky & Gibson 1985; Shiller 1992
+//! for the lateral limit): forward v_{i+1} <= sqrt(v_i^2 + 2 a h_i), backward the reverse, both
+//! under the point limits, which gives the largest speed at every point (hence the shortest time)
+//! that any profile of this piecewise model can reach.
+use crate::error::Result;
+use crate::invalid;
+
+/// A vehicle's limits (SI units). `max_lateral_accel` defaults to `max_accel`; `min_turn_radius`
+/// and `min_speed > 0` describe a fixed-wing vehicle, which cannot stop or turn on the spot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    pub max_speed: f64,
+    pub max_accel: f64,
+    pub max_climb_rate: f64,
+    pub max_descent_rate: f64,
+    pub max_lateral_accel: Option<f64>,
+    pub min_turn_radius: Option<f64>,
+    pub min_speed: f64,
+}
+
+impl Limits {
+    /// Every limit finite and > 0 (`min_speed` >= 0 and below `max_speed`); the error names it.
+    pub fn validate(&self) -> Result<()> {
+        let positive = [
+            ("max_speed", Some(self.max_speed)),
+            ("max_accel", Some(self.max_accel)),
+            ("max_climb_rate", Some(self.max_climb_rate)),
+            ("max_descent_rate", Some(self.max_descent_rate)),
+            ("max_lateral_accel", self.max_lateral_accel),
+            ("min_turn_radius", self.min_turn_radius),
+        ];
+        for (what, v) in positive {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid!("{what}: must be a finite number > 0, got {v}"));
+                }
+            }
+        }
+        if !(self.min_speed.is_finite() && self.min_speed >= 0.0 && self.min_speed < self.max_speed)
+        {
+            return Err(invalid!(
+                "min_speed: must be finite, >= 0 and below max_speed ({}), got {}",
+                self.max_speed,
+                self.min_speed
+            ));
+        }
+        Ok(())
+    }
+
+    fn lateral(&self) -> f64 {
+        self.max_lateral_accel.unwrap_or(self.max_accel)
+    }
+}
+
+/// Which limit a point breaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitKind {
+    Speed,
+    MinSpeed,
+    Accel,
+    LateralAccel,
+    ClimbRate,
+    DescentRate,
+    TurnRadius,
+}
+
+impl LimitKind {
+    /// The name of the `Limits` field.
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitKind::Speed => "max_speed",
+            LimitKind::MinSpeed => "min_speed",
+            LimitKind::Accel => "max_accel",
+            LimitKind::LateralAccel => "max_lateral_accel",
+            LimitKind::ClimbRate => "max_climb_rate",
+            LimitKind::DescentRate => "max_descent_rate",
+            LimitKind::TurnRadius => "min_turn_radius",
+        }
+    }
+}
+
+/// A broken limit: at point `index` (of the checked samples) the quantity is `value` against the
+/// limit's `bound`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    pub index: usize,
+    pub kind: LimitKind,
+    pub value: f64,
+    pub bound: f64,
+}
+
+/// A time-parametrised path: samples `position` (metres) at times `t` with `speed`, `velocity`
+/// and `acceleration` (central differences of the velocity), and the limits it still breaks
+/// (empty when the vehicle can fly it).
+#[derive(Debug, Clone)]
+pub struct Profile {
+    pub t: Vec<f64>,
+    pub position: Vec<[f64; 3]>,
+    pub speed: Vec<f64>,
+    pub velocity: Vec<[f64; 3]>,
+    pub acceleration: Vec<[f64; 3]>,
+    pub length: f64,
+    pub violations: Vec<Violation>,
+}
+
+/// Relative tolerance of the limit checks (the profile meets its limits up to rounding).
+const TOLERANCE: f64 = 1e-9;
+/// Turns below this angle (radians) are straight: points inserted on a piece are collinear only
+/// up to rounding.
+const STRAIGHT: f64 = 1e-8;
+/// At most this many samples (a finer `max_step` on a long path is refused).
+const MAX_SAMPLES: usize = 20_000_000;
+
+/// The fastest profile along `points` (metres, at least two distinct) starting at `start_speed`
+/// and ending at `end_speed` (each at most the limits there), resampled every `max_step` metres
+/// at most. Limits the path cannot meet (a turn tighter than `min_turn_radius`, a curvature that
+/// needs less than `min_speed`) are reported in `violations`, the profile then flying as fast as
+/// the other limits allow.
+pub fn time_parametrize(
+    points: &[[f64; 3]],
+    limits: &Limits,
+    start_speed: f64,
+    end_speed: f64,
+    max_step: f64,
+) -> Result<Profile> {
+    limits.validate()?;
+    for (what, v) in [("start_speed", start_speed), ("end_speed", end_speed)] {
+        if !(v.is_finite() && v >= 0.0 && v <= limits.max_speed) {
+            return Err(invalid!(
+                "{what}: must be finite, >= 0 and at most max_speed ({}), got {v}",
+                limits.max_speed
+            ));
+        }
+    }
+    if !(max_step.is_finite() && max_step > 0.0) {
+        return Err(invalid!(
+            "max_step: must be a finite number > 0 (metres), got {max_step}"
+        ));
+    }
+    let path = distinct(points)?;
+    let curvature = sampled_curvature(&path);
+    let mut violations = Vec::new();
+    let mut position = Vec::new();
+    let mut kappa = Vec::new();
+    for i in 0..path.len() {
+        let k = curvature[i];
+        if let Some(r) = limits.min_turn_radius {
+            if k * r > 1.0 + TOLERANCE {
+                violations.push(Violation {
+                    index: position.len(),
+                    kind: LimitKind::TurnRadius,
+                    value: 1.0 / k,
+                    bound: r,
+                });
+            }
+        }
+        position.push(path[i]);
+        kappa.push(k);
+        if i + 1 < path.len() {
+            let (a, b) = (path[i], path[i + 1]);
+            let h = dist(a, b);
+            let pieces = ((h / max_step).ceil() as usize).max(2);
+            if position.len() + pieces > MAX_SAMPLES {
+                return Err(invalid!(
+                    "max_step: {max_step} m gives more than {MAX_SAMPLES} samples on this {:.1} m path",
+                    h
+                ));
+            }
+            // A chord of a sampled curve stands for its arc: it keeps the smaller curvature of
+            // its ends (a corner's neighbours keep the other end's).
+            let chord = k.min(curvature[i + 1]);
+            for p in 1..pieces {
+                let s = p as f64 / pieces as f64;
+                position.push([0, 1, 2].map(|j| a[j] + s * (b[j] - a[j])));
+                kappa.push(chord);
+            }
+        }
+    }
+    let mut limit: Vec<f64> = kappa
+        .iter()
+        .map(|&k| {
+            if k.is_infinite() {
+                0.0
+            } else if k > 0.0 {
+                limits.max_speed.min((limits.lateral() / k).sqrt())
+            } else {
+                limits.max_speed
+            }
+        })
+        .collect();
+    let n = position.len();
+    // Climb and descent bound the speed on each piece, so at both of its ends.
+    for i in 0..n - 1 {
+        let (a, b) = (position[i], position[i + 1]);
+        let slope = (b[2] - a[2]) / dist(a, b);
+        let rate = if slope > 0.0 {
+            limits.max_climb_rate
+        } else {
+            limits.max_descent_rate
+        };
+        if slope != 0.0 {
+            let v = rate / slope.abs();
+            limit[i] = limit[i].min(v);
+            limit[i + 1] = limit[i + 1].min(v);
+        }
+    }
+    let mut speed = limit.clone();
+    speed[0] = speed[0].min(start_speed);
+    speed[n - 1] = speed[n - 1].min(end_speed);
+    let a = limits.max_accel;
+    for i in 0..n - 1 {
+        let h = dist(position[i], position[i + 1]);
+        speed[i + 1] = speed[i + 1].min((speed[i] * speed[i] + 2.0 * a * h).sqrt());
+    }
+    for i in (0..n - 1).rev() {
+        let h = dist(position[i], position[i + 1]);
+        speed[i] = speed[i].min((speed[i + 1] * speed[i + 1] + 2.0 * a * h).sqrt());
+    }
+    if limits.min_speed > 0.0 {
+        for (i, &v) in speed.iter().enumerate() {
+            if v < limits.min_speed * (1.0 - TOLERANCE) {
+                violations.push(Violation {
+                    index: i,
+                    kind: LimitKind::MinSpeed,
+                    value: v,
+                    bound: limits.min_speed,
+                });
+            }
+        }
+    }
+    let mut t = vec![0.0; n];
+    let mut length = 0.0;
+    for i in 0..n - 1 {
+        let h = dist(position[i], position[i + 1]);
+        length += h;
+        // Constant acceleration: the mean speed is the mean of the ends (> 0: a piece between
+        // two stops has an inserted sample that is not one).
+        t[i + 1] = t[i] + 2.0 * h / (speed[i] + speed[i + 1]);
+    }
+    let velocity = velocities(&position, &speed);
+    let acceleration = accelerations(&position, &speed, &kappa);
+    violations.sort_by_key(|v| v.index);
+    Ok(Profile {
+        t,
+        position,
+        speed,
+        velocity,
+        acceleration,
+        length,
+        violations,
+    })
+}
+
+/// The limits broken by samples `points` (metres) flown at times `t` (seconds, increasing), or
+/// only the geometric ones (the turn radius; every turn of 90 degrees or more for a vehicle
+/// with `min_speed > 0`) when `t` is None. From positions and times alone: each piece's speed is
+/// its length over its duration (speed, climb and descent limits, at its first sample); the
+/// tangential acceleration at a sample is the change of the two pieces' speeds over the time
+/// between their midpoints (exact for constant acceleration); the lateral one is the slowest
+/// speed at the sample that its two pieces allow within `max_accel` (each piece's mean speed
+/// less max_accel x half its duration), squared, times the curvature: reported only when even
+/// that is too much.
+pub fn check(points: &[[f64; 3]], t: Option<&[f64]>, limits: &Limits) -> Result<Vec<Violation>> {
+    limits.validate()?;
+    if points.len() < 2 {
+        return Err(invalid!(
+            "path: needs at least two points, got {}",
+            points.len()
+        ));
+    }
+    let curvature = turn_curvature(points);
+    let mut out = Vec::new();
+    let mut push = |index, kind, value: f64, bound: f64| {
+        out.push(Violation {
+            index,
+            kind,
+            value,
+            bound,
+        })
+    };
+    for (i, &k) in curvature.iter().enumerate() {
+        if let Some(r) = limits.min_turn_radius {
+            if k * r > 1.0 + TOLERANCE {
+                push(i, LimitKind::TurnRadius, 1.0 / k, r);
+            }
+        } else if limits.min_speed > 0.0 && k.is_infinite() {
+            push(i, LimitKind::TurnRadius, 0.0, 0.0);
+        }
+    }
+    let Some(t) = t else {
+        out.sort_by_key(|v| v.index);
+        return Ok(out);
+    };
+    if t.len() != points.len() {
+        return Err(invalid!(
+            "t: expected one time per point ({}), got {}",
+            points.len(),
+            t.len()
+        ));
+    }
+    if t.iter().any(|v| !v.is_finite()) || t.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(invalid!("t: times must be finite and strictly increasing"));
+    }
+    let over = |value: f64, bound: f64| value > bound * (1.0 + TOLERANCE) + 1e-12;
+    let pieces = points.len() - 1;
+    let dt: Vec<f64> = (0..pieces).map(|i| t[i + 1] - t[i]).collect();
+    let w: Vec<f64> = (0..pieces)
+        .map(|i| dist(points[i], points[i + 1]) / dt[i])
+        .collect();
+    for i in 0..pieces {
+        if over(w[i], limits.max_speed) {
+            push(i, LimitKind::Speed, w[i], limits.max_speed);
+        }
+        if limits.min_speed > 0.0 && w[i] < limits.min_speed * (1.0 - TOLERANCE) {
+            push(i, LimitKind::MinSpeed, w[i], limits.min_speed);
+        }
+        let climb = (points[i + 1][2] - points[i][2]) / dt[i];
+        if over(climb, limits.max_climb_rate) {
+            push(i, LimitKind::ClimbRate, climb, limits.max_climb_rate);
+        }
+        if over(-climb, limits.max_descent_rate) {
+            push(i, LimitKind::DescentRate, -climb, limits.max_descent_rate);
+        }
+    }
+    for i in 1..pieces {
+        let tangential = (w[i] - w[i - 1]).abs() / (0.5 * (dt[i - 1] + dt[i]));
+        if over(tangential, limits.max_accel) {
+            push(i, LimitKind::Accel, tangential, limits.max_accel);
+        }
+        let k = curvature[i];
+        if k.is_finite() && k > 0.0 {
+            // The slowest speed at the sample that the two pieces allow within max_accel.
+            let a = limits.max_accel;
+            let slowest = (w[i - 1] - 0.5 * a * dt[i - 1])
+                .max(w[i] - 0.5 * a * dt[i])
+                .max(0.0);
+            let lateral = slowest * slowest * k;
+            if over(lateral, limits.lateral()) {
+                push(i, LimitKind::LateralAccel, lateral, limits.lateral());
+            }
+        }
+    }
+    out.sort_by_key(|v| v.index);
+    Ok(out)
+}
+
+/// The points without consecutive repeats; fewer than two distinct points or a non-finite
+/// coordinate is an error naming `path`.
+fn distinct(points: &[[f64; 3]]) -> Result<Vec<[f64; 3]>> {
+    if points.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(invalid!("path: every coordinate must be finite"));
+    }
+    let mut out: Vec<[f64; 3]> = Vec::with_capacity(points.len());
+    for &p in points {
+        if out.last().is_none_or(|&q| dist(p, q) > 0.0) {
+            out.push(p);
+        }
+    }
+    if out.len() < 2 {
+        return Err(invalid!(
+            "path: a trajectory needs at least two distinct points, got {}",
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
+/// `turn_curvature`, the ends taking their neighbour's finite curvature (one-sided, for a sampled curve).
+fn sampled_curvature(p: &[[f64; 3]]) -> Vec<f64> {
+    let mut k = turn_curvature(p);
+    let n = k.len();
+    if n >= 3 {
+        for (end, next) in [(0, 1), (n - 1, n - 2)] {
+            if k[next].is_finite() {
+                k[end] = k[next];
+            }
+        }
+    }
+    k
+}
+
+/// Curvature at every point: where the polyline turns, that of the circle through the point and
+/// the neighbouring turning points (or the ends), 2 sin(turn) / |next - previous|; 0 where it
+/// runs straight; infinite for a turn of 90 degrees or more. Exact for samples of a circle, and
+/// unchanged by inserting points on the straight pieces (so a resampled trajectory has the
+/// curvature of its path).
+fn turn_curvature(p: &[[f64; 3]]) -> Vec<f64> {
+    let n = p.len();
+    let mut k = vec![0.0; n];
+    let mut turns: Vec<(usize, f64)> = Vec::new();
+    for i in 1..n.saturating_sub(1) {
+        let u = sub(p[i], p[i - 1]);
+        let w = sub(p[i + 1], p[i]);
+        let (nu, nw) = (norm(u), norm(w));
+        if nu == 0.0 || nw == 0.0 {
+            continue;
+        }
+        let cos = dot(u, w) / (nu * nw);
+        let angle = norm(cross(u, w)).atan2(dot(u, w));
+        if angle > STRAIGHT {
+            turns.push((i, if cos <= 0.0 { f64::INFINITY } else { angle }));
+        }
+    }
+    for (j, &(i, angle)) in turns.iter().enumerate() {
+        if angle.is_infinite() {
+            k[i] = angle;
+            continue;
+        }
+        let before = if j > 0 { turns[j - 1].0 } else { 0 };
+        let after = if j + 1 < turns.len() {
+            turns[j + 1].0
+        } else {
+            n - 1
+        };
+        k[i] = 2.0 * angle.sin() / dist(p[before], p[after]);
+    }
+    k
+}
+
+/// Velocity vectors: the speed along the mean direction of the two pieces at each sample.
+fn velocities(p: &[[f64; 3]], speed: &[f64]) -> Vec<[f64; 3]> {
+    (0..p.len())
+        .map(|i| {
+            let before = (i > 0).then(|| unit(sub(p[i], p[i - 1])));
+            let after = (i + 1 < p.len()).then(|| unit(sub(p[i + 1], p[i])));
+            let dir = match (before, after) {
+                (Some(a), Some(b)) => unit([a[0] + b[0], a[1] + b[1], a[2] + b[2]]),
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => [0.0; 3],
+            };
+            dir.map(|d| d * speed[i])
+        })
+        .collect()
+}
+
+/// Acceleration vectors: the tangential part of the piece after each sample (the last
+/// sample's before it), (v_{i+1}^2 - v_i^2) / 2h, along the motion, plus v^2 kappa toward the
+/// inside of the turn.
+fn accelerations(p: &[[f64; 3]], speed: &[f64], kappa: &[f64]) -> Vec<[f64; 3]> {
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            let j = i.min(n - 2);
+            let along = unit(sub(p[j + 1], p[j]));
+            let tangential =
+                (speed[j + 1].powi(2) - speed[j].powi(2)) / (2.0 * dist(p[j], p[j + 1]));
+            let mut a = along.map(|d| d * tangential);
+            if i > 0 && i + 1 < n && kappa[i].is_finite() && kappa[i] > 0.0 {
+                let before = unit(sub(p[i], p[i - 1]));
+                let after = unit(sub(p[i + 1], p[i]));
+                let inward = unit(sub(after, before));
+                let normal = speed[i] * speed[i] * kappa[i];
+                a = [0, 1, 2].map(|d| a[d] + inward[d] * normal);
+            }
+            a
+        })
+        .collect()
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let n = norm(a);
+    if n > 0.0 {
+        a.map(|v| v / n)
+    } else {
+        a
+    }
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    norm(sub(a, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad() -> Limits {
+        Limits {
+            max_speed: 10.0,
+            max_accel: 2.0,
+            max_climb_rate: 3.0,
+            max_descent_rate: 2.0,
+            max_lateral_accel: None,
+            min_turn_radius: None,
+            min_speed: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_straight_line_is_a_trapezoid() {
+        // 100 m at a = 2, v = 10: 25 m to reach 10 m/s (5 s), 50 m cruising (5 s), 25 m braking.
+        let p = time_parametrize(&[[0.0; 3], [100.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.5).unwrap();
+        let duration = *p.t.last().unwrap();
+        assert!((duration - 15.0).abs() < 1e-9, "{duration}");
+        assert!(p.violations.is_empty());
+        // Too short to cruise: 16 m is a triangle, peak sqrt(2 a 8) = sqrt 32, time 2 sqrt(32)/2.
+        let p = time_parametrize(&[[0.0; 3], [16.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.25).unwrap();
+        let peak = p.speed.iter().cloned().fold(0.0, f64::max);
+        assert!((peak - 32f64.sqrt()).abs() < 1e-9);
+        assert!((p.t.last().unwrap() - 32f64.sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_circle_is_flown_at_the_lateral_limit() {
+        // Radius 20 m, a_lat = 2: v = sqrt(40) on the arc.
+        let pts: Vec<[f64; 3]> = (0..=720)
+            .map(|i| {
+                let a = i as f64 / 720.0 * std::f64::consts::PI;
+                [20.0 * a.cos(), 20.0 * a.sin(), 0.0]
+            })
+            .collect();
+        let p = time_parametrize(&pts, &quad(), 40f64.sqrt(), 40f64.sqrt(), 1.0).unwrap();
+        for &v in &p.speed {
+            assert!((v - 40f64.sqrt()).abs() < 1e-6, "{v}");
+        }
+    }
+
+    #[test]
+    fn a_right_angle_is_a_stop_and_a_fixed_wing_cannot_fly_it() {
+        let pts = [[0.0; 3], [10.0, 0.0, 0.0], [10.0, 10.0, 0.0]];
+        let p = time_parametrize(&pts, &quad(), 0.0, 0.0, 1.0).unwrap();
+        let corner = p.position.iter().position(|q| *q == pts[1]).unwrap();
+        assert_eq!(p.speed[corner], 0.0);
+        let plane = Limits {
+            min_speed: 3.0,
+            min_turn_radius: Some(5.0),
+            ..quad()
+        };
+        let p = time_parametrize(&pts, &plane, 3.0, 3.0, 1.0).unwrap();
+        assert!(p.violations.iter().any(|v| v.kind == LimitKind::TurnRadius));
+        assert!(p.violations.iter().any(|v| v.kind == LimitKind::MinSpeed));
+    }
+
+    #[test]
+    fn climbing_is_limited_by_the_climb_rate() {
+        // Slope 1 (45 degrees): vertical speed v / sqrt 2 <= 3, so v <= 3 sqrt 2.
+        let p = time_parametrize(&[[0.0; 3], [100.0, 0.0, 100.0]], &quad(), 0.0, 0.0, 1.0).unwrap();
+        let peak = p.speed.iter().cloned().fold(0.0, f64::max);
+        assert!((peak - 3.0 * 2f64.sqrt()).abs() < 1e-9);
+        let v = check(&p.position, Some(&p.t), &quad()).unwrap();
+        assert!(v.is_empty(), "{:?}", &v[..v.len().min(3)]);
+    }
+
+    #[test]
+    fn bad_limits_and_paths_are_named() {
+        let bad = Limits {
+            max_accel: -1.0,
+            ..quad()
+        };
+        let e = time_parametrize(&[[0.0; 3], [1.0, 0.0, 0.0]], &bad, 0.0, 0.0, 1.0).unwrap_err();
+        assert!(e.to_string().starts_with("max_accel"));
+        let e = time_parametrize(&[[0.0; 3], [0.0; 3]], &quad(), 0.0, 0.0, 1.0).unwrap_err();
+        assert!(e.to_string().starts_with("path"));
+    }
+}

@@ -1,0 +1,72 @@
+//! Bindings of the speed profile and the limit check (`uavplan.flight` wraps these).
+use super::convert::{path_points, rows_array};
+use crate::flight::{self, Limits, Violation};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// The vehicle's limits as Python passes them: (max_speed, max_accel, max_climb_rate,
+/// max_descent_rate, max_lateral_accel or None, min_turn_radius or None, min_speed).
+type LimitTuple = (f64, f64, f64, f64, Option<f64>, Option<f64>, f64);
+
+fn limits(l: LimitTuple) -> Limits {
+    Limits {
+        max_speed: l.0,
+        max_accel: l.1,
+        max_climb_rate: l.2,
+        max_descent_rate: l.3,
+        max_lateral_accel: l.4,
+        min_turn_radius: l.5,
+        min_speed: l.6,
+    }
+}
+
+fn violations(v: &[Violation]) -> Vec<(usize, &'static str, f64, f64)> {
+    v.iter()
+        .map(|v| (v.index, v.kind.name(), v.value, v.bound))
+        .collect()
+}
+
+/// The fastest profile along an (N, 2|3) path in metres: (t, position (M, 3), speed, velocity
+/// (M, 3), acceleration (M, 3), length, violations [(index, limit, value, bound)]).
+#[pyfunction]
+#[pyo3(signature = (path, vehicle, start_speed, end_speed, max_step))]
+pub fn time_parametrize<'py>(
+    py: Python<'py>,
+    path: PyReadonlyArray2<'py, f64>,
+    vehicle: LimitTuple,
+    start_speed: f64,
+    end_speed: f64,
+    max_step: f64,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let (pts, _) = path_points("path", &path)?;
+    let lim = limits(vehicle);
+    let p = py.detach(|| flight::time_parametrize(&pts, &lim, start_speed, end_speed, max_step))?;
+    (
+        PyArray1::from_vec(py, p.t),
+        rows_array(py, &p.position, 3)?,
+        PyArray1::from_vec(py, p.speed),
+        rows_array(py, &p.velocity, 3)?,
+        rows_array(py, &p.acceleration, 3)?,
+        p.length,
+        violations(&p.violations),
+    )
+        .into_pyobject(py)
+}
+
+/// The limits an (N, 2|3) path in metres breaks, flown at times `t` (or only the geometric
+/// ones without `t`): [(index, limit, value, bound)].
+#[pyfunction]
+#[pyo3(signature = (path, vehicle, t=None))]
+pub fn check_limits(
+    py: Python<'_>,
+    path: PyReadonlyArray2<'_, f64>,
+    vehicle: LimitTuple,
+    t: Option<PyReadonlyArray1<'_, f64>>,
+) -> PyResult<Vec<(usize, &'static str, f64, f64)>> {
+    let (pts, _) = path_points("path", &path)?;
+    let times: Option<Vec<f64>> = t.map(|t| t.as_array().to_vec());
+    let lim = limits(vehicle);
+    let v = py.detach(|| flight::check(&pts, times.as_deref(), &lim))?;
+    Ok(violations(&v))
+}
