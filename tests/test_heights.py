@@ -241,3 +241,16 @@ def test_occupancy_grid_with_heights():
         column.with_heights("1")
     with pytest.raises(TypeError, match="ceiling"):
         plan_3d(GROUND, (0, 0, 5), (5, 5, 5), ceiling="3")
+
+
+def test_a_border_crossing_that_rounds_off_the_border_still_sees_both_columns():
+    # Found by hypothesis: the segment enters column (2, 1) (ground top z = 3.5) at x = 1.5, but
+    # a + t (b - a) rounds to 1.4999999999999998 there, which once read only column (1, 1).
+    grid = np.zeros((4, 3, 12), dtype=bool)
+    for (x, y), top in {(0, 0): 2, (0, 1): 3, (2, 1): 3, (2, 2): 2, (3, 0): 3, (3, 1): 0, (3, 2): 0}.items():
+        grid[x, y, : top + 1] = True
+    a, b = np.array([0.0, 0.0, 6.0]), np.array([2.76977977, 2.00084114, 7.12696797])
+    t = 1.5 / b[0]
+    assert (a + t * (b - a))[0] != 1.5
+    expected = a[2] + t * (b[2] - a[2]) - 3.5  # the lowest point over (2, 1) is where it enters
+    assert min_height_above_ground(grid, np.array([a, b])) == pytest.approx(expected, abs=1e-12)

@@ -117,8 +117,8 @@ def min_height_above_ground(grid: Any, path: Any) -> float:
     highest blocked voxel below it in its column, exact per segment: the segment's
     xy-projection is cut where it crosses cell borders; within one cell z is linear in t and the
     voxels below stay the same for a path off blocked cubes, so the minimum is at the cut points,
-    each measured against every column whose closed square holds it (a point on a border belongs
-    to the columns on both sides). Columns with no blocked voxel below the point do not count;
+    each measured against every column whose closed square holds it (a point on a border, to
+    1e-9 cells, belongs to the columns on both sides). Columns with no blocked voxel below the point do not count;
     NaN when none counts or ``path`` is empty."""
     ground = _grid(grid, None, None).to_numpy()
     if ground.ndim != 3:
@@ -130,8 +130,9 @@ def min_height_above_ground(grid: Any, path: Any) -> float:
     heights: list[float] = []
 
     def columns(v: float, n: int) -> set[int]:
-        near = math.floor(v + 0.5)
-        cells = {near, near - 1} if v + 0.5 == near else {near}
+        # A cut point computed on a border may round off it: within 1e-9 it counts as on it.
+        border = round(v + 0.5)
+        cells = {border, border - 1} if abs(v + 0.5 - border) <= 1e-9 else {math.floor(v + 0.5)}
         return {c for c in cells if 0 <= c < n}
 
     def at(p: np.ndarray) -> None:
