@@ -9,6 +9,12 @@ pub enum CoreError {
     /// A coordinate lies outside the grid (maps to `IndexError`).
     #[error("{0}")]
     OutOfBounds(String),
+    /// A large buffer could not be allocated; names it and its size (maps to `MemoryError`).
+    #[error("out of memory: {0}")]
+    OutOfMemory(String),
+    /// The caller's `Interrupt` asked to stop (maps to the poll's error, `KeyboardInterrupt`).
+    #[error("interrupted")]
+    Interrupted,
 }
 
 pub type Result<T> = std::result::Result<T, CoreError>;

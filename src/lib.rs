@@ -5,6 +5,8 @@ pub mod error;
 pub mod field;
 pub mod fusion;
 pub mod grid;
+pub mod interrupt;
+pub mod memory;
 pub mod path;
 pub mod rng;
 pub mod sampling;
@@ -16,3 +18,4 @@ pub mod swarm;
 mod py;
 
 pub use error::CoreError;
+pub use interrupt::Interrupt;

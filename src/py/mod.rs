@@ -9,7 +9,7 @@ mod search;
 mod terrain3d;
 
 use crate::error::CoreError;
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyKeyboardInterrupt, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 
 impl From<CoreError> for PyErr {
@@ -17,6 +17,8 @@ impl From<CoreError> for PyErr {
         match e {
             CoreError::InvalidArgument(m) => PyValueError::new_err(m),
             CoreError::OutOfBounds(m) => PyIndexError::new_err(m),
+            CoreError::OutOfMemory(_) => PyMemoryError::new_err(e.to_string()),
+            CoreError::Interrupted => PyKeyboardInterrupt::new_err(e.to_string()),
         }
     }
 }

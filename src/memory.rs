@@ -1,0 +1,64 @@
+//! Fallible allocation of the core's large buffers: a failed allocation is
+//! `CoreError::OutOfMemory` naming what was being allocated and its size, never an abort.
+use crate::error::{CoreError, Result};
+
+/// The error for `n` items of `T` named `what` that could not be allocated.
+pub fn out_of_memory<T>(what: &str, n: usize) -> CoreError {
+    let bytes = n.checked_mul(std::mem::size_of::<T>());
+    CoreError::OutOfMemory(match bytes {
+        Some(b) => format!("{what}: cannot allocate {b} bytes ({n} items)"),
+        None => format!("{what}: {n} items exceed the address space"),
+    })
+}
+
+/// An empty vector with room for `n` items.
+pub fn with_capacity<T>(what: &str, n: usize) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| out_of_memory::<T>(what, n))?;
+    Ok(v)
+}
+
+/// `vec![value; n]`, fallibly.
+pub fn filled<T: Clone>(what: &str, n: usize, value: T) -> Result<Vec<T>> {
+    let mut v = with_capacity(what, n)?;
+    v.resize(n, value);
+    Ok(v)
+}
+
+/// The items of `items` (at most `n` of them, the usual exact length) collected into a vector
+/// allocated once, fallibly.
+pub fn collect<T>(what: &str, n: usize, items: impl IntoIterator<Item = T>) -> Result<Vec<T>> {
+    let mut v = with_capacity(what, n)?;
+    v.extend(items.into_iter().take(n));
+    Ok(v)
+}
+
+/// Makes room for `additional` more items in `v`, fallibly (growth beyond what was reserved).
+pub fn reserve<T>(what: &str, v: &mut Vec<T>, additional: usize) -> Result<()> {
+    v.try_reserve(additional)
+        .map_err(|_| out_of_memory::<T>(what, v.len().saturating_add(additional)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failures_name_the_buffer_and_its_size() {
+        assert_eq!(filled("grid", 3, 1u8).unwrap(), vec![1, 1, 1]);
+        let e = with_capacity::<u64>("search nodes", usize::MAX / 4).unwrap_err();
+        assert!(matches!(&e, CoreError::OutOfMemory(m) if m.starts_with("search nodes:")));
+        let e = with_capacity::<u8>("grid", isize::MAX as usize).unwrap_err();
+        assert!(
+            e.to_string().contains(&format!("{} bytes", isize::MAX)),
+            "{e}"
+        );
+        assert_eq!(
+            collect("flags", 2, [true, false, true]).unwrap(),
+            [true, false]
+        );
+        let mut v = vec![0u8];
+        assert!(reserve("open list", &mut v, usize::MAX).is_err());
+    }
+}
