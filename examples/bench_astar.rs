@@ -2,6 +2,7 @@
 //! `cargo run --release --example bench_astar -- SIZE [DIMS] [RUNS]` (random 20% grid, corner to corner).
 use _core::grid::OccupancyGrid;
 use _core::search::{astar, SearchOptions, Workspace};
+use _core::Interrupt;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -28,7 +29,15 @@ fn main() {
             ..Default::default()
         };
         for _ in 0..runs {
-            let r = astar(&g, &vec![0; dims], &goal, &options, &mut ws).expect("valid query");
+            let r = astar(
+                &g,
+                &vec![0; dims],
+                &goal,
+                &options,
+                &mut ws,
+                &Interrupt::never(),
+            )
+            .expect("valid query");
             println!(
                 "cc={corner_cutting} {:?} cost {:.3} expanded {} {:.1} ms {:.1} ns/expansion",
                 r.status,

@@ -64,7 +64,7 @@ impl<'a> Interrupt<'a> {
     /// `check` on every `STRIDE`-th `step` of a hot loop, nothing on the others.
     #[inline]
     pub fn tick(&self, step: u64) -> Result<()> {
-        if step % STRIDE == 0 {
+        if step.is_multiple_of(STRIDE) {
             self.check()
         } else {
             Ok(())

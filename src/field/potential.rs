@@ -201,6 +201,7 @@ mod tests {
     use super::*;
     use crate::grid::test_grids::grid2;
     use crate::grid::ObstacleDistance;
+    use crate::Interrupt;
 
     fn params(kind: FieldKind, width: f64) -> FieldParams {
         FieldParams {
@@ -233,7 +234,7 @@ mod tests {
     #[test]
     fn forces_are_negative_gradients() {
         let g = grid2(12, &[[3, 3], [3, 4], [8, 8]]);
-        let s = ObstacleDistance::new(&g).unwrap();
+        let s = ObstacleDistance::new(&g, &Interrupt::never()).unwrap();
         let target = Point::new(7.0, 2.0);
         for kind in [FieldKind::Traditional, FieldKind::Improved] {
             for width in [1.0, 4.0] {

@@ -87,7 +87,10 @@ impl Sim<'_> {
         let r = self.cfg.radius;
         // With a radius: the exact inflation (end cells kept free), so the cell path keeps r.
         let search_grid = if r > 0.0 {
-            let mut flags = inflate_to_squares(&inflated, r).ok()?.blocked_flags();
+            let mut flags = inflate_to_squares(&inflated, r, self.stop)
+                .ok()?
+                .blocked_flags()
+                .ok()?;
             flags[here[0] * ny + here[1]] = false;
             flags[there[0] * ny + there[1]] = false;
             Some(OccupancyGrid::from_blocked(&[nx, ny], flags).ok()?)
@@ -100,6 +103,7 @@ impl Sim<'_> {
             &goal,
             &SearchOptions::default(),
             &mut self.ws,
+            self.stop,
         )
         .ok()?;
         // A short replanning step only: a detour more than twice the way it replaces plus
@@ -112,7 +116,7 @@ impl Sim<'_> {
         let mut pts: Vec<[f64; 3]> = vec![[self.q.x, self.q.y, 0.0]];
         pts.extend(found.path.iter().map(|c| [c[0] as f64, c[1] as f64, 0.0]));
         pts.push([rejoin.x, rejoin.y, 0.0]);
-        let detour = polyline_optimise_radius(&inflated, &pts, &self.cfg.polyline, r)
+        let detour = polyline_optimise_radius(&inflated, &pts, &self.cfg.polyline, r, self.stop)
             .map(|s| s.third)
             .unwrap_or(pts);
         let mut route: Vec<Point> = detour.iter().map(|p| Point::new(p[0], p[1])).collect();

@@ -5,6 +5,7 @@ use super::safety::{finish, Choice, Moves};
 use super::sim::Sim;
 use crate::error::Result;
 use crate::grid::{OccupancyGrid, Point};
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use crate::path::polyline::{polyline_optimise_radius, segment_passes, PolylineStages};
 use crate::search::{
@@ -30,6 +31,7 @@ pub fn plan_global(
     goal: &[i64],
     config: &FusionConfig,
     ws: &mut Workspace,
+    stop: &Interrupt,
 ) -> Result<GlobalPlan> {
     config.validate()?;
     if grid.ndim() != 2 {
@@ -47,7 +49,8 @@ pub fn plan_global(
         max_expansions: None,
         neighborhood: Neighborhood::Full,
     };
-    let search = RadiusGrid::new(grid, config.radius, false)?.astar(start, goal, &options, ws)?;
+    let search = RadiusGrid::new(grid, config.radius, false, stop)?
+        .astar(start, goal, &options, ws, stop)?;
     let polyline = if search.status == SearchStatus::Found {
         let pts: Vec<[f64; 3]> = search
             .path
@@ -59,6 +62,7 @@ pub fn plan_global(
             &pts,
             &config.polyline,
             config.radius,
+            stop,
         )?)
     } else {
         None
@@ -250,9 +254,16 @@ mod tests {
         let g = OccupancyGrid::empty(&[20, 20]).unwrap();
         let mut cfg = FusionConfig::default();
         cfg.polyline.sample_interval = 1e-7;
-        let e = plan_global(&g, &[0, 0], &[19, 0], &cfg, &mut Workspace::default())
-            .unwrap_err()
-            .to_string();
+        let e = plan_global(
+            &g,
+            &[0, 0],
+            &[19, 0],
+            &cfg,
+            &mut Workspace::default(),
+            &Interrupt::never(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(
             e.starts_with("sample_interval: ") && e.contains("190000000"),
             "{e}"
@@ -267,18 +278,19 @@ mod tests {
             ..FusionConfig::default()
         };
         let mut ws = Workspace::default();
-        let e = plan_global(&g, &[0, 0], &[9, 9], &cfg, &mut ws).unwrap_err();
+        let e = plan_global(&g, &[0, 0], &[9, 9], &cfg, &mut ws, &Interrupt::never()).unwrap_err();
         assert!(
             e.to_string()
                 .starts_with("start: cell (0, 0) is closer than radius 1.5"),
             "{e}"
         );
-        let e = plan_global(&g, &[2, 2], &[6, 7], &cfg, &mut ws).unwrap_err();
+        let e = plan_global(&g, &[2, 2], &[6, 7], &cfg, &mut ws, &Interrupt::never()).unwrap_err();
         assert!(e.to_string().starts_with("goal:"), "{e}");
-        let plan = plan_global(&g, &[2, 2], &[9, 9], &cfg, &mut ws).unwrap();
+        let plan = plan_global(&g, &[2, 2], &[9, 9], &cfg, &mut ws, &Interrupt::never()).unwrap();
         let stages = plan.polyline.unwrap();
         for stage in [&stages.first, &stages.second, &stages.third] {
-            let clear = crate::grid::clearance::path_clearance(&g, stage).unwrap();
+            let clear =
+                crate::grid::clearance::path_clearance(&g, stage, &Interrupt::never()).unwrap();
             assert!(clear >= 1.5 - 1e-9, "{clear}");
         }
     }
@@ -288,9 +300,17 @@ mod tests {
         let wall: Vec<[usize; 2]> = (0..6).map(|y| [3, y]).collect();
         let g = grid2(6, &wall);
         let cfg = FusionConfig::default();
-        let plan = plan_global(&g, &[0, 0], &[5, 5], &cfg, &mut Workspace::default()).unwrap();
+        let plan = plan_global(
+            &g,
+            &[0, 0],
+            &[5, 5],
+            &cfg,
+            &mut Workspace::default(),
+            &Interrupt::never(),
+        )
+        .unwrap();
         assert!(plan.polyline.is_none());
-        let out = simulate(&g, &plan, &[], &cfg).unwrap();
+        let out = simulate(&g, &plan, &[], &cfg, &Interrupt::never()).unwrap();
         assert_eq!((out.status, out.iterations), (FusionStatus::NoPath, 0));
         assert_eq!(out.status.as_str(), "no_path");
     }

@@ -7,6 +7,7 @@ use super::safety::{finish, Moves};
 use crate::error::Result;
 use crate::grid::clearance::{segment_clearance, SegmentTest};
 use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
+use crate::interrupt::Interrupt;
 use crate::path::polyline::segment_passes;
 use crate::search::Workspace;
 use rayon::prelude::*;
@@ -93,10 +94,13 @@ pub fn simulate(
     plan: &GlobalPlan,
     obstacles: &[MovingObstacle],
     config: &FusionConfig,
+    stop: &Interrupt,
 ) -> Result<FusionOutcome> {
     let clock = Instant::now();
+    // Scenarios still queued when a stop comes end here, before their distance transform.
+    stop.check()?;
     config.validate()?;
-    let field = ObstacleDistance::new(grid)?;
+    let field = ObstacleDistance::new(grid, stop)?;
     let dims = grid.dims();
     let tracks = obstacles
         .iter()
@@ -132,24 +136,29 @@ pub fn simulate(
             .map(|p| Point::new(p[0], p[1]))
             .collect(),
     );
-    let mut sim = Sim::new(grid, field, config, tracks, route);
-    sim.run();
+    let mut sim = Sim::new(grid, field, config, tracks, route, stop);
+    sim.run()?;
     let mut out = sim.out;
     out.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
 }
 
-/// Many scenarios on one plan, in parallel on all cores.
+/// Many scenarios on one plan, in parallel on all cores; all discarded when `stop` interrupts.
 pub fn simulate_many(
     grid: &OccupancyGrid,
     plan: &GlobalPlan,
     scenarios: &[Vec<MovingObstacle>],
     config: &FusionConfig,
-) -> Vec<Result<FusionOutcome>> {
-    scenarios
-        .par_iter()
-        .map(|obstacles| simulate(grid, plan, obstacles, config))
-        .collect()
+    stop: &Interrupt,
+) -> Result<Vec<Result<FusionOutcome>>> {
+    let outcomes: Vec<_> = stop.join(|| {
+        scenarios
+            .par_iter()
+            .map(|obstacles| simulate(grid, plan, obstacles, config, stop))
+            .collect()
+    });
+    stop.check()?;
+    Ok(outcomes)
 }
 
 pub(super) struct Sim<'a> {
@@ -177,6 +186,8 @@ pub(super) struct Sim<'a> {
     pub(super) escaping: Option<(f64, usize)>,
     pub(super) ws: Workspace,
     pub(super) out: FusionOutcome,
+    /// Polled every iteration.
+    pub(super) stop: &'a Interrupt<'a>,
 }
 
 impl<'a> Sim<'a> {
@@ -186,6 +197,7 @@ impl<'a> Sim<'a> {
         cfg: &'a FusionConfig,
         tracks: Vec<Track>,
         route: Route,
+        stop: &'a Interrupt<'a>,
     ) -> Self {
         let q = route.pts[0];
         let goal = route.pts[route.pts.len() - 1];
@@ -247,15 +259,17 @@ impl<'a> Sim<'a> {
             escaping: None,
             ws: Workspace::default(),
             out,
+            stop,
         }
     }
 
-    fn run(&mut self) {
+    fn run(&mut self) -> Result<()> {
         let dt = self.cfg.dt();
         if self.q == self.goal {
             self.out.status = FusionStatus::Found;
         }
         while self.out.status != FusionStatus::Found && self.tick < self.budget {
+            self.stop.check()?;
             let t0 = self.tick as f64 * dt;
             let c0: Vec<Point> = self.tracks.iter().map(|t| t.at(t0)).collect();
             let c1: Vec<Point> = self.tracks.iter().map(|t| t.at(t0 + dt)).collect();
@@ -284,6 +298,7 @@ impl<'a> Sim<'a> {
         }
         self.out.iterations = self.tick;
         self.out.remaining_distance = self.remaining_distance();
+        Ok(())
     }
 
     /// The distance still to fly along the route: to the progress point, then beyond it.
@@ -398,7 +413,15 @@ mod tests {
     use std::f64::consts::PI;
 
     fn plan(grid: &OccupancyGrid, s: [i64; 2], g: [i64; 2], cfg: &FusionConfig) -> GlobalPlan {
-        plan_global(grid, &s, &g, cfg, &mut Workspace::default()).unwrap()
+        plan_global(
+            grid,
+            &s,
+            &g,
+            cfg,
+            &mut Workspace::default(),
+            &Interrupt::never(),
+        )
+        .unwrap()
     }
 
     /// xorshift64 in [0, 1).
@@ -457,7 +480,7 @@ mod tests {
         let g = OccupancyGrid::empty(&[10, 10]).unwrap();
         let cfg = FusionConfig::default();
         let p = plan(&g, [0, 0], [9, 9], &cfg);
-        let out = simulate(&g, &p, &[], &cfg).unwrap();
+        let out = simulate(&g, &p, &[], &cfg, &Interrupt::never()).unwrap();
         assert_eq!(out.status, FusionStatus::Found);
         let length = 9.0 * 2f64.sqrt();
         assert!((out.path_length - length).abs() < 1e-9);
@@ -476,7 +499,14 @@ mod tests {
             max_iterations: Some(5),
             ..FusionConfig::default()
         };
-        let out = simulate(&g, &plan(&g, [0, 0], [9, 9], &cfg), &[], &cfg).unwrap();
+        let out = simulate(
+            &g,
+            &plan(&g, [0, 0], [9, 9], &cfg),
+            &[],
+            &cfg,
+            &Interrupt::never(),
+        )
+        .unwrap();
         assert_eq!(
             (out.status, out.iterations, out.max_iterations),
             (FusionStatus::BudgetExhausted, 5, 5)
@@ -503,7 +533,14 @@ mod tests {
         for kind in [FieldKind::Improved, FieldKind::Traditional] {
             let mut c = cfg;
             c.field.kind = kind;
-            let out = simulate(&g, &p, std::slice::from_ref(&obstacle), &c).unwrap();
+            let out = simulate(
+                &g,
+                &p,
+                std::slice::from_ref(&obstacle),
+                &c,
+                &Interrupt::never(),
+            )
+            .unwrap();
             assert_eq!(out.status, FusionStatus::Found, "{kind:?}");
             assert!(out.apf_activations >= 1);
             assert_eq!(out.collisions, 0);
@@ -527,14 +564,14 @@ mod tests {
             for kind in [FieldKind::Improved, FieldKind::Traditional] {
                 cfg.field.kind = kind;
                 let obstacles = crossing_obstacles(&stages.third, 20, 2 + map % 3, &mut rng);
-                let out = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                let out = simulate(&g, &p, &obstacles, &cfg, &Interrupt::never()).unwrap();
                 assert_eq!(out.collisions, 0, "map {map} {kind:?}");
                 assert!(out.iterations <= out.max_iterations && out.max_iterations == 600);
                 if out.status == FusionStatus::BudgetExhausted {
                     assert!(out.remaining_distance > 0.0);
                 }
                 assert!(out.min_clearance_cells > 0.0);
-                let again = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                let again = simulate(&g, &p, &obstacles, &cfg, &Interrupt::never()).unwrap();
                 assert_eq!(
                     (again.trajectory, again.times, again.iterations),
                     (out.trajectory, out.times, out.iterations)
@@ -560,8 +597,9 @@ mod tests {
                 radius,
                 ..FusionConfig::default()
             };
-            let field = ObstacleDistance::new(&g).unwrap();
-            let mut sim = Sim::new(&g, field, &cfg, vec![], route.clone());
+            let never = Interrupt::never();
+            let field = ObstacleDistance::new(&g, &never).unwrap();
+            let mut sim = Sim::new(&g, field, &cfg, vec![], route.clone(), &never);
             sim.q = Point::new(3.0, 3.0);
             // 0.5 from the block's square: a point UAV passes, radius 1 does not.
             assert_eq!(
@@ -595,12 +633,21 @@ mod tests {
                 ..FusionConfig::default()
             };
             let p = plan(&g, [2, 4], [17, 4], &cfg);
-            let out = simulate(&g, &p, std::slice::from_ref(&obstacle), &cfg).unwrap();
+            let out = simulate(
+                &g,
+                &p,
+                std::slice::from_ref(&obstacle),
+                &cfg,
+                &Interrupt::never(),
+            )
+            .unwrap();
             assert_eq!(out.status, FusionStatus::Found, "{radius}");
             assert_eq!(out.collisions, 0);
             // Surface to surface: the UAV's disc keeps the margin from the obstacle's.
             assert!(out.min_clearance_obstacles[0] >= cfg.obstacle_margin - 1e-9);
-            let clear = crate::grid::clearance::path_clearance(&g, &flown(&out)).unwrap();
+            let clear =
+                crate::grid::clearance::path_clearance(&g, &flown(&out), &Interrupt::never())
+                    .unwrap();
             assert!(clear >= radius - 1e-9, "{clear} < {radius}");
             assert!((out.min_clearance_cells - clear).abs() < 1e-12);
         }
@@ -620,18 +667,27 @@ mod tests {
                     max_iterations: Some(800),
                     ..FusionConfig::default()
                 };
-                let Ok(p) = plan_global(&g, &[2, 2], &[21, 21], &cfg, &mut Workspace::default())
-                else {
+                let Ok(p) = plan_global(
+                    &g,
+                    &[2, 2],
+                    &[21, 21],
+                    &cfg,
+                    &mut Workspace::default(),
+                    &Interrupt::never(),
+                ) else {
                     continue;
                 };
                 let Some(stages) = &p.polyline else { continue };
-                assert!(path_clearance(&g, &stages.third).unwrap() >= radius - 1e-9);
+                assert!(
+                    path_clearance(&g, &stages.third, &Interrupt::never()).unwrap()
+                        >= radius - 1e-9
+                );
                 let obstacles = crossing_obstacles(&stages.third, 24, 2 + map % 2, &mut rng);
-                let out = simulate(&g, &p, &obstacles, &cfg).unwrap();
+                let out = simulate(&g, &p, &obstacles, &cfg, &Interrupt::never()).unwrap();
                 if out.collisions > 0 {
                     cornered.push((map, radius));
                 }
-                let clear = path_clearance(&g, &flown(&out)).unwrap();
+                let clear = path_clearance(&g, &flown(&out), &Interrupt::never()).unwrap();
                 assert!(clear >= radius - 1e-9, "map {map}: {clear} < {radius}");
                 runs += 1;
                 reached += usize::from(out.status == FusionStatus::Found);
@@ -652,7 +708,7 @@ mod tests {
         let g = OccupancyGrid::empty(&[300, 3]).unwrap();
         let auto = FusionConfig::default();
         let p = plan(&g, [0, 1], [299, 1], &auto);
-        let out = simulate(&g, &p, &[], &auto).unwrap();
+        let out = simulate(&g, &p, &[], &auto, &Interrupt::never()).unwrap();
         assert_eq!(out.status, FusionStatus::Found);
         // (one more when the summed steps fall a rounding error short)
         assert!(out.iterations.abs_diff(1495) <= 1, "{}", out.iterations);
@@ -662,7 +718,7 @@ mod tests {
             max_iterations: Some(1000),
             ..auto
         };
-        let out = simulate(&g, &p, &[], &paper).unwrap();
+        let out = simulate(&g, &p, &[], &paper, &Interrupt::never()).unwrap();
         assert_eq!(
             (out.status, out.iterations, out.max_iterations),
             (FusionStatus::BudgetExhausted, 1000, 1000)

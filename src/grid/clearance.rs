@@ -8,7 +8,9 @@
 //! counts as an obstacle here: a vehicle of radius r must stay r inside the map.
 use super::{line_of_sight, OccupancyGrid};
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 
 /// Exact distance from the segment `a`-`b` to the closed box `[lo, hi]` (0 if they meet).
 ///
@@ -144,7 +146,7 @@ pub fn segment_clearance(grid: &OccupancyGrid, a: [f64; 3], b: [f64; 3], cap: f6
 /// Exact distance from the polyline `points` (a single point: that point) to the blocked squares
 /// (cubes) and the outside. The cap of `segment_clearance` doubles (1, 2, 4, ...) until the
 /// result is below it; the outside bounds the distance, so this ends.
-pub fn path_clearance(grid: &OccupancyGrid, points: &[[f64; 3]]) -> Result<f64> {
+pub fn path_clearance(grid: &OccupancyGrid, points: &[[f64; 3]], stop: &Interrupt) -> Result<f64> {
     if points.is_empty() {
         return Err(invalid!("path: is empty; expected at least one point"));
     }
@@ -155,6 +157,7 @@ pub fn path_clearance(grid: &OccupancyGrid, points: &[[f64; 3]]) -> Result<f64> 
             best = segment_clearance(grid, points[0], points[0], best);
         }
         for w in points.windows(2) {
+            stop.check()?;
             best = segment_clearance(grid, w[0], w[1], best);
         }
         if best < cap {
@@ -214,7 +217,11 @@ impl SegmentTest {
 /// h(D) = max(|D| - 0.5, 0)^2, so one min-plus pass per axis (window |D| <= ceil(radius) + 1)
 /// computes it exactly. It is kept as 4 h = (2|D| - 1)^2 in integers, saturated just above
 /// 4 radius^2 (u32: radius <= half the smallest side, else everything is blocked by the border).
-pub fn inflate_to_squares(grid: &OccupancyGrid, radius: f64) -> Result<OccupancyGrid> {
+pub fn inflate_to_squares(
+    grid: &OccupancyGrid,
+    radius: f64,
+    stop: &Interrupt,
+) -> Result<OccupancyGrid> {
     if !radius.is_finite() || radius < 0.0 {
         return Err(invalid!(
             "radius: must be a finite number >= 0 (cells), got {radius}"
@@ -231,11 +238,13 @@ pub fn inflate_to_squares(grid: &OccupancyGrid, radius: f64) -> Result<Occupancy
     }
     let r4 = 4.0 * radius * radius;
     let cap = (r4.floor() as u64 + 1).min(u64::from(u32::MAX)) as u32;
-    let mut d: Vec<u32> = grid
-        .blocked_flags()
-        .into_iter()
-        .map(|b| if b { 0 } else { cap })
-        .collect();
+    let flags = grid.blocked_flags()?;
+    let mut d = memory::collect(
+        "inflation",
+        flags.len(),
+        flags.iter().map(|&b| if b { 0 } else { cap }),
+    )?;
+    drop(flags);
     let window = radius.ceil() as usize + 1;
     let kernel: Vec<u32> = (0..=window)
         .map(|k| {
@@ -252,6 +261,7 @@ pub fn inflate_to_squares(grid: &OccupancyGrid, radius: f64) -> Result<Occupancy
         let n = dims[axis];
         let others: Vec<usize> = (0..3).filter(|&k| k != axis).collect();
         for i in 0..dims[others[0]] {
+            stop.check()?;
             for j in 0..dims[others[1]] {
                 let base = i * strides[others[0]] + j * strides[others[1]];
                 let at = |k: usize| base + k * strides[axis];
@@ -352,16 +362,19 @@ mod tests {
             segment_clearance(&g, [-0.5, 2.0, 0.0], [4.0, 2.0, 0.0], 9.0),
             0.0
         );
-        assert_eq!(path_clearance(&g, &[[2.5, 2.5, 0.0]]).unwrap(), 3.0);
-        assert!(path_clearance(&g, &[]).is_err());
+        assert_eq!(
+            path_clearance(&g, &[[2.5, 2.5, 0.0]], &Interrupt::never()).unwrap(),
+            3.0
+        );
+        assert!(path_clearance(&g, &[], &Interrupt::never()).is_err());
         let g = grid2(9, &[[4, 4]]);
         // The centre cell's square is 3.5 from the border and 0 from itself.
         assert_eq!(
-            path_clearance(&g, &[[4.0, 0.0, 0.0], [4.0, 8.0, 0.0]]).unwrap(),
+            path_clearance(&g, &[[4.0, 0.0, 0.0], [4.0, 8.0, 0.0]], &Interrupt::never()).unwrap(),
             0.0
         );
         assert_eq!(
-            path_clearance(&g, &[[2.0, 2.0, 0.0], [2.0, 6.0, 0.0]]).unwrap(),
+            path_clearance(&g, &[[2.0, 2.0, 0.0], [2.0, 6.0, 0.0]], &Interrupt::never()).unwrap(),
             1.5
         );
     }
@@ -370,18 +383,25 @@ mod tests {
     fn inflation_by_hand() {
         let g = grid2(9, &[[4, 4]]);
         assert_eq!(
-            inflate_to_squares(&g, 0.0).unwrap().blocked_flags(),
+            inflate_to_squares(&g, 0.0, &Interrupt::never())
+                .unwrap()
+                .blocked_flags(),
             g.blocked_flags()
         );
-        let i = inflate_to_squares(&g, 1.5).unwrap();
+        let i = inflate_to_squares(&g, 1.5, &Interrupt::never()).unwrap();
         // (4, 6) is exactly 1.5 from the square: free. (5, 5) is sqrt(0.5) from it: blocked.
         assert!(!i.is_blocked([4, 6, 0]) && i.is_blocked([5, 5, 0]));
         assert!(i.is_blocked([4, 5, 0]) && !i.is_blocked([6, 6, 0]));
         // Border: column 0 is 0.5 from the outside, column 1 is 1.5.
         assert!(i.is_blocked([0, 2, 0]) && !i.is_blocked([1, 2, 0]) && i.is_blocked([8, 2, 0]));
-        assert!(inflate_to_squares(&g, -1.0).is_err());
-        assert!(inflate_to_squares(&g, f64::NAN).is_err());
-        assert_eq!(inflate_to_squares(&g, 5.0).unwrap().blocked_count(), 81);
+        assert!(inflate_to_squares(&g, -1.0, &Interrupt::never()).is_err());
+        assert!(inflate_to_squares(&g, f64::NAN, &Interrupt::never()).is_err());
+        assert_eq!(
+            inflate_to_squares(&g, 5.0, &Interrupt::never())
+                .unwrap()
+                .blocked_count(),
+            81
+        );
     }
 
     fn grid_strategy(three_d: bool) -> impl Strategy<Value = OccupancyGrid> {
@@ -440,7 +460,7 @@ mod tests {
             prop_assert!(brute - exact <= 0.5 * len / samples as f64 + 1e-12, "{} vs {}", exact, brute);
             let capped = segment_clearance(&g, a, b, cap);
             prop_assert!((capped - exact.min(cap)).abs() < 1e-12);
-            let whole = path_clearance(&g, &[a, b]).unwrap();
+            let whole = path_clearance(&g, &[a, b], &Interrupt::never()).unwrap();
             prop_assert!((whole - exact).abs() < 1e-12);
         }
 
@@ -454,7 +474,7 @@ mod tests {
             radius in 0.0f64..2.5,
         ) {
             let g = if three_d { g3 } else { g };
-            let i = inflate_to_squares(&g, radius).unwrap();
+            let i = inflate_to_squares(&g, radius, &Interrupt::never()).unwrap();
             let dims = g.dims();
             for x in 0..dims[0] {
                 for y in 0..dims[1] {

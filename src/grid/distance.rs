@@ -2,18 +2,22 @@
 //! parabolas), computed once per grid. Used for clearance: inflation and repulsive fields.
 use super::OccupancyGrid;
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 
 /// Squared Euclidean distance (cell units, centre to centre) from every cell to the nearest
 /// blocked cell, row-major over the logical shape. Blocked cells are 0; cells outside the grid
 /// are not obstacles. With no blocked cell at all every entry is `f32::INFINITY`.
-pub fn squared_distance_to_obstacles(grid: &OccupancyGrid) -> Vec<f32> {
+pub fn squared_distance_to_obstacles(grid: &OccupancyGrid, stop: &Interrupt) -> Result<Vec<f32>> {
     let dims = grid.dims();
-    let flags = grid.blocked_flags();
-    let mut d: Vec<f64> = flags
-        .iter()
-        .map(|&b| if b { 0.0 } else { f64::INFINITY })
-        .collect();
+    let flags = grid.blocked_flags()?;
+    let mut d = memory::collect(
+        "distance transform",
+        flags.len(),
+        flags.iter().map(|&b| if b { 0.0 } else { f64::INFINITY }),
+    )?;
+    drop(flags);
     let strides = [dims[1] * dims[2], dims[2], 1];
     let longest = *dims.iter().max().unwrap_or(&1);
     let mut line = vec![0.0f64; longest];
@@ -26,6 +30,7 @@ pub fn squared_distance_to_obstacles(grid: &OccupancyGrid) -> Vec<f32> {
         }
         let (a, b) = other_axes(axis);
         for i in 0..dims[a] {
+            stop.check()?;
             for j in 0..dims[b] {
                 let base = i * strides[a] + j * strides[b];
                 for k in 0..n {
@@ -38,12 +43,12 @@ pub fn squared_distance_to_obstacles(grid: &OccupancyGrid) -> Vec<f32> {
             }
         }
     }
-    d.into_iter().map(|v| v as f32).collect()
+    memory::collect("distances", d.len(), d.iter().map(|&v| v as f32))
 }
 
 /// A grid whose obstacles are grown by `radius` cells: a cell is blocked when the centre of some
 /// blocked cell lies within Euclidean distance `radius` of its centre (`radius = 0` copies).
-pub fn inflate(grid: &OccupancyGrid, radius: f64) -> Result<OccupancyGrid> {
+pub fn inflate(grid: &OccupancyGrid, radius: f64, stop: &Interrupt) -> Result<OccupancyGrid> {
     if !radius.is_finite() || radius < 0.0 {
         return Err(invalid!(
             "radius: must be a finite number >= 0 (cells), got {radius}"
@@ -52,7 +57,7 @@ pub fn inflate(grid: &OccupancyGrid, radius: f64) -> Result<OccupancyGrid> {
     // Squared distances are whole numbers, exact in f32. Comparing the correctly rounded distance
     // with the radius (not d^2 with a rounded radius^2) makes radius = sqrt(k) include distance
     // sqrt(k); an obstacle-free grid's infinite distances are never within reach.
-    let d = squared_distance_to_obstacles(grid);
+    let d = squared_distance_to_obstacles(grid, stop)?;
     OccupancyGrid::from_blocked(
         grid.shape(),
         d.into_iter()
@@ -131,7 +136,7 @@ mod tests {
     use super::*;
 
     fn brute(grid: &OccupancyGrid) -> Vec<f32> {
-        let flags = grid.blocked_flags();
+        let flags = grid.blocked_flags().unwrap();
         let [_, ny, nz] = grid.dims();
         let coord = |i: usize| [i / (ny * nz), (i / nz) % ny, i % nz];
         (0..flags.len())
@@ -164,7 +169,7 @@ mod tests {
             let flags: Vec<bool> = (0..n).map(|_| rnd() < 15).collect();
             let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
             assert_eq!(
-                squared_distance_to_obstacles(&g),
+                squared_distance_to_obstacles(&g, &Interrupt::never()).unwrap(),
                 brute(&g),
                 "shape {shape:?}"
             );
@@ -176,21 +181,40 @@ mod tests {
         let mut flags = vec![false; 81];
         flags[4 * 9 + 4] = true;
         let g = OccupancyGrid::from_blocked(&[9, 9], flags).unwrap();
-        let big = inflate(&g, 2.0).unwrap();
+        let big = inflate(&g, 2.0, &Interrupt::never()).unwrap();
         assert!(big.is_blocked([4, 6, 0]));
         assert!(!big.is_blocked([6, 6, 0]));
         assert!(big.is_blocked([5, 5, 0]));
         assert_eq!(big.blocked_count(), 13);
-        assert_eq!(inflate(&g, 1.999_999_999).unwrap().blocked_count(), 9);
-        assert_eq!(inflate(&g, 5f64.sqrt()).unwrap().blocked_count(), 21);
-        assert_eq!(inflate(&g, 0.3 / 0.1).unwrap().blocked_count(), 25);
         assert_eq!(
-            inflate(&OccupancyGrid::empty(&[4, 4]).unwrap(), 1e200)
+            inflate(&g, 1.999_999_999, &Interrupt::never())
                 .unwrap()
                 .blocked_count(),
+            9
+        );
+        assert_eq!(
+            inflate(&g, 5f64.sqrt(), &Interrupt::never())
+                .unwrap()
+                .blocked_count(),
+            21
+        );
+        assert_eq!(
+            inflate(&g, 0.3 / 0.1, &Interrupt::never())
+                .unwrap()
+                .blocked_count(),
+            25
+        );
+        assert_eq!(
+            inflate(
+                &OccupancyGrid::empty(&[4, 4]).unwrap(),
+                1e200,
+                &Interrupt::never()
+            )
+            .unwrap()
+            .blocked_count(),
             0
         );
-        assert!(inflate(&g, -1.0).is_err());
-        assert!(inflate(&g, f64::NAN).is_err());
+        assert!(inflate(&g, -1.0, &Interrupt::never()).is_err());
+        assert!(inflate(&g, f64::NAN, &Interrupt::never()).is_err());
     }
 }

@@ -12,7 +12,9 @@
 //! `p_z <= floor(ceiling - 0.5) + 0.5 <= ceiling`.
 use super::OccupancyGrid;
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 
 /// Checks `min_agl` and `ceiling` (cells) against `grid`: finite, `0 <= min_agl <= ceiling`,
 /// `ceiling` within the grid's height (at most its top face `nz - 0.5`), and a 3D grid.
@@ -55,9 +57,10 @@ pub fn check_heights(grid: &OccupancyGrid, min_agl: f64, ceiling: Option<f64>) -
 ///
 /// ```
 /// use _core::grid::{heights::with_heights, OccupancyGrid};
+/// use _core::Interrupt;
 /// // One column of 6 voxels, ground at z = 0.
 /// let g = OccupancyGrid::from_blocked(&[1, 1, 6], [true, false, false, false, false, false]).unwrap();
-/// let d = with_heights(&g, 1.5, Some(4.0)).unwrap();
+/// let d = with_heights(&g, 1.5, Some(4.0), &Interrupt::never()).unwrap();
 /// let free: Vec<bool> = (0..6).map(|z| !d.is_blocked([0, 0, z])).collect();
 /// assert_eq!(free, [false, false, false, true, false, false]);
 /// ```
@@ -65,6 +68,7 @@ pub fn with_heights(
     grid: &OccupancyGrid,
     min_agl: f64,
     ceiling: Option<f64>,
+    stop: &Interrupt,
 ) -> Result<OccupancyGrid> {
     check_heights(grid, min_agl, ceiling)?;
     if min_agl == 0.0 && ceiling.is_none() {
@@ -73,8 +77,9 @@ pub fn with_heights(
     let k = min_agl.ceil() as i64;
     let top = ceiling.map(|c| (c - 0.5).floor() as i64);
     let [nx, ny, nz] = grid.dims();
-    let mut flags = Vec::with_capacity(grid.cell_count());
+    let mut flags = memory::with_capacity("heights", grid.cell_count())?;
     for x in 0..nx {
+        stop.check()?;
         for y in 0..ny {
             let mut last: Option<i64> = None;
             for z in 0..nz as i64 {
@@ -108,10 +113,10 @@ mod tests {
     #[test]
     fn min_agl_blocks_k_voxels_above_every_blocked_voxel() {
         let g = column(&[true, false, false, true, false, false, false]);
-        let d = with_heights(&g, 1.0, None).unwrap();
+        let d = with_heights(&g, 1.0, None, &Interrupt::never()).unwrap();
         assert_eq!(free(&d), [false, false, true, false, false, true, true]);
         // A fractional min_agl rounds up: 1.2 needs two voxels.
-        let d = with_heights(&g, 1.2, None).unwrap();
+        let d = with_heights(&g, 1.2, None, &Interrupt::never()).unwrap();
         assert_eq!(free(&d), [false, false, false, false, false, false, true]);
     }
 
@@ -120,11 +125,11 @@ mod tests {
         let g = column(&[false; 6]);
         // floor(3.4 - 0.5) = 2: z = 2's top face 2.5 <= 3.4, z = 3's is 3.5 > 3.4.
         assert_eq!(
-            free(&with_heights(&g, 0.0, Some(3.4)).unwrap()),
+            free(&with_heights(&g, 0.0, Some(3.4), &Interrupt::never()).unwrap()),
             [true, true, true, false, false, false]
         );
         assert_eq!(
-            free(&with_heights(&g, 0.0, Some(3.5)).unwrap()),
+            free(&with_heights(&g, 0.0, Some(3.5), &Interrupt::never()).unwrap()),
             [true, true, true, true, false, false]
         );
     }
@@ -132,21 +137,32 @@ mod tests {
     #[test]
     fn no_heights_is_the_grid_itself() {
         let g = column(&[true, false, true, false]);
-        assert_eq!(free(&with_heights(&g, 0.0, None).unwrap()), free(&g));
+        assert_eq!(
+            free(&with_heights(&g, 0.0, None, &Interrupt::never()).unwrap()),
+            free(&g)
+        );
     }
 
     #[test]
     fn bad_heights_are_errors_naming_them() {
         let g = column(&[false; 4]);
         let msg = |r: Result<OccupancyGrid>| r.unwrap_err().to_string();
-        assert!(msg(with_heights(&g, -1.0, None)).contains("min_agl"));
-        assert!(msg(with_heights(&g, f64::NAN, None)).contains("min_agl"));
-        assert!(msg(with_heights(&g, 0.0, Some(f64::INFINITY))).contains("ceiling"));
-        let both = msg(with_heights(&g, 2.0, Some(1.0)));
+        assert!(msg(with_heights(&g, -1.0, None, &Interrupt::never())).contains("min_agl"));
+        assert!(msg(with_heights(&g, f64::NAN, None, &Interrupt::never())).contains("min_agl"));
+        assert!(msg(with_heights(
+            &g,
+            0.0,
+            Some(f64::INFINITY),
+            &Interrupt::never()
+        ))
+        .contains("ceiling"));
+        let both = msg(with_heights(&g, 2.0, Some(1.0), &Interrupt::never()));
         assert!(both.contains("min_agl") && both.contains("ceiling"));
-        assert!(msg(with_heights(&g, 0.0, Some(3.6))).contains("within the grid"));
+        assert!(
+            msg(with_heights(&g, 0.0, Some(3.6), &Interrupt::never())).contains("within the grid")
+        );
         let flat = OccupancyGrid::empty(&[3, 3]).unwrap();
-        assert!(msg(with_heights(&flat, 1.0, None)).contains("3D"));
-        assert!(with_heights(&flat, 0.0, None).is_ok());
+        assert!(msg(with_heights(&flat, 1.0, None, &Interrupt::never())).contains("3D"));
+        assert!(with_heights(&flat, 0.0, None, &Interrupt::never()).is_ok());
     }
 }

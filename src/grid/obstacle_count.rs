@@ -1,6 +1,8 @@
 //! Obstacle counts over axis-aligned rectangles in O(1) from a summed-area table (paper, method 1:
 //! M, the obstacle cells between start and goal).
 use super::OccupancyGrid;
+use crate::error::Result;
+use crate::memory;
 
 /// Summed-area table of a 2D grid's blocked cells.
 #[derive(Debug, Clone)]
@@ -11,10 +13,10 @@ pub struct ObstacleCounts {
 
 impl ObstacleCounts {
     /// Builds the table of a 2D grid (a 3D grid is read at z = 0).
-    pub(crate) fn build(grid: &OccupancyGrid) -> Self {
+    pub(crate) fn build(grid: &OccupancyGrid) -> Result<Self> {
         let [nx, ny, _] = grid.dims();
         let ny1 = ny + 1;
-        let mut sums = vec![0u32; (nx + 1) * ny1];
+        let mut sums = memory::filled("obstacle counts", (nx + 1) * ny1, 0u32)?;
         for x in 0..nx {
             let mut row = 0u32;
             for y in 0..ny {
@@ -22,7 +24,7 @@ impl ObstacleCounts {
                 sums[(x + 1) * ny1 + y + 1] = sums[x * ny1 + y + 1] + row;
             }
         }
-        Self { ny1, sums }
+        Ok(Self { ny1, sums })
     }
 
     /// Blocked cells in the rectangle spanned by cells `a` and `b`, both inclusive.
@@ -50,7 +52,7 @@ mod tests {
         let shape = [6usize, 5];
         let flags: Vec<bool> = (0..30).map(|i| (i * 7) % 5 == 0).collect();
         let g = OccupancyGrid::from_blocked(&shape, flags.clone()).unwrap();
-        let c = g.obstacle_counts().unwrap();
+        let c = g.obstacle_counts().unwrap().unwrap();
         for (a, b) in [
             ([0, 0], [5, 4]),
             ([2, 3], [1, 1]),

@@ -4,7 +4,9 @@
 use super::distance::squared_distance_to_obstacles;
 use super::OccupancyGrid;
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 use nalgebra::Vector2;
 use std::f64::consts::SQRT_2;
 
@@ -27,17 +29,19 @@ pub struct ObstacleDistance<'g> {
 
 impl<'g> ObstacleDistance<'g> {
     /// One distance transform of a 2D grid.
-    pub fn new(grid: &'g OccupancyGrid) -> Result<Self> {
+    pub fn new(grid: &'g OccupancyGrid, stop: &Interrupt) -> Result<Self> {
         if grid.ndim() != 2 {
             return Err(invalid!(
                 "grid: method 2 (polyline optimisation, potential fields) works on 2D grids, got {} dimensions",
                 grid.ndim()
             ));
         }
-        let centre = squared_distance_to_obstacles(grid)
-            .into_iter()
-            .map(|d| f64::from(d).sqrt())
-            .collect();
+        let squared = squared_distance_to_obstacles(grid, stop)?;
+        let centre = memory::collect(
+            "obstacle distances",
+            squared.len(),
+            squared.iter().map(|&d| f64::from(d).sqrt()),
+        )?;
         Ok(Self {
             grid,
             centre,
@@ -263,7 +267,7 @@ mod tests {
     fn check_against_brute_force(n: usize, blocked: &[[usize; 2]], seed: u64) {
         let nf = n as f64;
         let g = grid2(n, blocked);
-        let s = ObstacleDistance::new(&g).unwrap();
+        let s = ObstacleDistance::new(&g, &Interrupt::never()).unwrap();
         let mut seed = seed;
         let mut rnd = move || {
             seed ^= seed << 13;
@@ -289,7 +293,7 @@ mod tests {
             assert!((s.segment_clearance(q, a, 0.3) - seg_brute.min(0.3)).abs() < 1e-12);
         }
         let empty = grid2(4, &[]);
-        let s = ObstacleDistance::new(&empty).unwrap();
+        let s = ObstacleDistance::new(&empty, &Interrupt::never()).unwrap();
         assert_eq!(s.nearest(Point::new(1.0, 1.0), 10.0), None);
         assert_eq!(
             s.segment_clearance(Point::zeros(), Point::new(3.0, 3.0), 2.0),
@@ -300,7 +304,7 @@ mod tests {
     #[test]
     fn far_outside_points_and_segments_cost_one_pass() {
         let g = grid2(8, &[[2, 5], [6, 1]]);
-        let s = ObstacleDistance::new(&g).unwrap();
+        let s = ObstacleDistance::new(&g, &Interrupt::never()).unwrap();
         let far = Point::new(1e15, -3e14);
         let brute = |q: Point| {
             [[2, 5], [6, 1]]

@@ -3,6 +3,7 @@
 use super::obstacle_count::ObstacleCounts;
 use crate::error::{CoreError, Result};
 use crate::invalid;
+use crate::memory;
 use std::sync::OnceLock;
 
 /// Occupancy grid indexed `[x, y]` or `[x, y, z]`; a blocked cell is stored as 1.
@@ -74,7 +75,7 @@ impl OccupancyGrid {
             dims,
             pad,
             padded,
-            cells: vec![1; total],
+            cells: memory::filled("grid", total, 1)?,
             blocked: 0,
             counts: OnceLock::new(),
             move_bits: Default::default(),
@@ -110,14 +111,28 @@ impl OccupancyGrid {
     }
 
     /// Summed-area table of blocked cells (2D only), built on first use and kept with the grid.
-    pub fn obstacle_counts(&self) -> Option<&ObstacleCounts> {
-        (self.ndim == 2).then(|| self.counts.get_or_init(|| ObstacleCounts::build(self)))
+    pub fn obstacle_counts(&self) -> Result<Option<&ObstacleCounts>> {
+        if self.ndim != 2 {
+            return Ok(None);
+        }
+        if self.counts.get().is_none() {
+            let _ = self.counts.set(ObstacleCounts::build(self)?);
+        }
+        Ok(self.counts.get())
     }
 
     /// Per-cell bit sets of legal 2D moves, built once by `build` for each corner rule and kept
     /// with the grid (the search reads one byte per expansion instead of up to 16 cells).
-    pub fn move_bits(&self, corner_cutting: bool, build: impl FnOnce(&Self) -> Vec<u8>) -> &[u8] {
-        self.move_bits[usize::from(corner_cutting)].get_or_init(|| build(self))
+    pub fn move_bits(
+        &self,
+        corner_cutting: bool,
+        build: impl FnOnce(&Self) -> Result<Vec<u8>>,
+    ) -> Result<&[u8]> {
+        let bits = &self.move_bits[usize::from(corner_cutting)];
+        if bits.get().is_none() {
+            let _ = bits.set(build(self)?);
+        }
+        Ok(bits.get().map_or(&[], Vec::as_slice))
     }
 
     /// Padding added before each axis (1 on x and y, 1 on z for 3D grids).
@@ -188,16 +203,16 @@ impl OccupancyGrid {
     }
 
     /// Blocked flags in row-major order of the logical shape.
-    pub fn blocked_flags(&self) -> Vec<bool> {
+    pub fn blocked_flags(&self) -> Result<Vec<bool>> {
         let [nx, ny, nz] = self.dims;
-        let mut out = Vec::with_capacity(self.cell_count());
+        let mut out = memory::with_capacity("grid flags", self.cell_count())?;
         for x in 0..nx {
             for y in 0..ny {
                 let row = self.index([x, y, 0]);
                 out.extend(self.cells[row..row + nz].iter().map(|&c| c != 0));
             }
         }
-        out
+        Ok(out)
     }
 
     /// Parses a user coordinate named `what` into a free in-bounds cell.
@@ -268,7 +283,7 @@ mod tests {
     fn round_trips_flags_and_counts() {
         let flags = vec![false, true, false, false, false, true];
         let g = OccupancyGrid::from_blocked(&[2, 3], flags.clone()).unwrap();
-        assert_eq!(g.blocked_flags(), flags);
+        assert_eq!(g.blocked_flags().unwrap(), flags);
         assert_eq!(g.blocked_count(), 2);
         assert!(g.is_blocked([0, 1, 0]));
         assert!(!g.is_blocked([1, 0, 0]));

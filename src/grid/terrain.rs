@@ -9,7 +9,9 @@
 //! cylinder. A grid of another `size` scales the whole scene by `size / 500`.
 use super::OccupancyGrid;
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 use crate::rng::Rng;
 
 /// Side of the paper's cube, the frame in which maps and query points are defined.
@@ -198,10 +200,11 @@ impl Terrain {
     }
 
     /// Surface heights of a `size`-sided grid, row-major `[x, y]`, in that grid's cells.
-    pub fn surface_grid(&self, size: usize) -> Result<Vec<f64>> {
+    pub fn surface_grid(&self, size: usize, stop: &Interrupt) -> Result<Vec<f64>> {
         let s = scale(size)?;
-        let mut out = Vec::with_capacity(size * size);
+        let mut out = memory::with_capacity("terrain surface", size * size)?;
         for i in 0..size {
+            stop.check()?;
             for j in 0..size {
                 out.push(s * self.surface(i as f64 / s, j as f64 / s));
             }
@@ -210,15 +213,21 @@ impl Terrain {
     }
 
     /// The `size`³ voxel grid; `no_fly` adds the no-fly cylinders.
-    pub fn build(&self, size: usize, no_fly: bool) -> Result<OccupancyGrid> {
+    pub fn build(&self, size: usize, no_fly: bool, stop: &Interrupt) -> Result<OccupancyGrid> {
         let s = scale(size)?;
-        let surface = self.surface_grid(size)?;
+        let surface = self.surface_grid(size, stop)?;
         // Every column is blocked on one interval from the ground up: z <= tops[column].
-        let mut tops: Vec<i64> = surface.iter().map(|h| h.floor() as i64).collect();
+        let mut tops = memory::collect(
+            "terrain columns",
+            surface.len(),
+            surface.iter().map(|h| h.floor() as i64),
+        )?;
+        drop(surface);
         if no_fly {
             for z in &self.no_fly {
                 let top = (s * z.top).floor() as i64;
                 for i in 0..size {
+                    stop.check()?;
                     for j in 0..size {
                         let (x, y) = (i as f64 / s, j as f64 / s);
                         if (x - z.centre[0]).hypot(y - z.centre[1]) <= z.radius {
@@ -229,15 +238,19 @@ impl Terrain {
                 }
             }
         }
-        OccupancyGrid::from_blocked(
+        let grid = OccupancyGrid::from_blocked(
             &[size, size, size],
             Columns {
                 tops: &tops,
                 nz: size,
                 col: 0,
                 z: 0,
+                stop,
             },
-        )
+        );
+        // A stop ends the columns early, which `from_blocked` reports as missing cells.
+        stop.check()?;
+        grid
     }
 }
 
@@ -297,12 +310,13 @@ pub fn scaled_point(p: [f64; 3], size: usize) -> Result<[i64; 3]> {
     Ok([c(p[0], 0), c(p[1], 0), c(p[2], 1)])
 }
 
-/// Blocked flags in `[x, y, z]` order from per-column tops.
+/// Blocked flags in `[x, y, z]` order from per-column tops; they end early once `stop` says so.
 struct Columns<'a> {
     tops: &'a [i64],
     nz: usize,
     col: usize,
     z: usize,
+    stop: &'a Interrupt<'a>,
 }
 
 impl Iterator for Columns<'_> {
@@ -316,6 +330,9 @@ impl Iterator for Columns<'_> {
         if self.z == self.nz {
             self.z = 0;
             self.col += 1;
+            if self.stop.tick(self.col as u64).is_err() {
+                self.col = self.tops.len();
+            }
         }
         Some(blocked)
     }
@@ -341,7 +358,7 @@ mod tests {
         for k in 1..=3 {
             let t = Terrain::paper(k, 0).unwrap();
             for size in [40, 100] {
-                let g = t.build(size, true).unwrap();
+                let g = t.build(size, true, &Interrupt::never()).unwrap();
                 assert_eq!(g.shape(), &[size, size, size]);
                 for q in queries() {
                     let p = scaled_point(q, size).unwrap();
@@ -358,7 +375,10 @@ mod tests {
     #[test]
     fn no_fly_zones_block_columns() {
         let t = Terrain::paper(3, 0).unwrap();
-        let (with, without) = (t.build(50, true).unwrap(), t.build(50, false).unwrap());
+        let (with, without) = (
+            t.build(50, true, &Interrupt::never()).unwrap(),
+            t.build(50, false, &Interrupt::never()).unwrap(),
+        );
         assert!(with.blocked_count() > without.blocked_count());
         let z = t.no_fly[0];
         let c = [

@@ -28,6 +28,7 @@ use crate::error::{positive, Result};
 use crate::grid::clearance::SegmentTest;
 use crate::grid::line_of_sight::line_of_sight;
 use crate::grid::{ObstacleDistance, OccupancyGrid, Point};
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use crate::path::prune_floyd::checked_path;
 
@@ -127,33 +128,37 @@ pub fn polyline_optimise(
     path: &[[f64; 3]],
     options: &PolylineOptions,
 ) -> Result<PolylineStages> {
-    polyline_optimise_radius(grid, path, options, 0.0)
+    polyline_optimise_radius(grid, path, options, 0.0, &Interrupt::never())
 }
 
 /// [`polyline_optimise`] for a vehicle of `radius` cells (finite, >= 0; the error names
 /// `radius`): every input segment must keep exact clearance >= radius from the blocked squares
 /// and the grid's outside (a path of `search::RadiusGrid` does), and every segment the stages
-/// make keeps it. `radius = 0` is [`polyline_optimise`].
+/// make keeps it. `radius = 0` is [`polyline_optimise`]. `stop` is polled between the stages
+/// and during the repair.
 ///
 /// ```
 /// use _core::grid::{clearance::path_clearance, OccupancyGrid};
 /// use _core::path::polyline::{polyline_optimise_radius, PolylineOptions};
+/// use _core::Interrupt;
+/// let never = Interrupt::never();
 /// let grid = OccupancyGrid::from_blocked(&[7, 7], (0..49).map(|i| i == 24)).unwrap();
 /// // Around the centre block (3, 3) at distance 1.5, and 1.5 inside the border.
 /// let path = [[1.0, 1.0, 0.0], [1.0, 5.0, 0.0], [5.0, 5.0, 0.0]];
-/// let out = polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.0).unwrap();
-/// assert!(path_clearance(&grid, &out.third).unwrap() >= 1.0 - 1e-9);
-/// assert!(polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.6).is_err());
+/// let out = polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.0, &never);
+/// assert!(path_clearance(&grid, &out.unwrap().third, &never).unwrap() >= 1.0 - 1e-9);
+/// assert!(polyline_optimise_radius(&grid, &path, &PolylineOptions::default(), 1.6, &never).is_err());
 /// ```
 pub fn polyline_optimise_radius(
     grid: &OccupancyGrid,
     path: &[[f64; 3]],
     options: &PolylineOptions,
     radius: f64,
+    stop: &Interrupt,
 ) -> Result<PolylineStages> {
     options.validate()?;
     let test = SegmentTest::new(radius, false)?;
-    let field = ObstacleDistance::new(grid)?;
+    let field = ObstacleDistance::new(grid, stop)?;
     let pts: Vec<Point> = checked_path(grid, "path", path)?
         .into_iter()
         .map(|p| Point::new(p[0], p[1]))
@@ -183,13 +188,17 @@ pub fn polyline_optimise_radius(
         field: &field,
         options,
         test,
+        stop,
     };
     let first = stages.simplify(pts);
+    stop.check()?;
     let second = stages.repair(first.clone(), budget);
+    stop.check()?;
     let mut third = second.clone();
     third.reverse();
     let mut third = stages.simplify(third);
     third.reverse();
+    stop.check()?;
     Ok(PolylineStages {
         first: to_array(&first),
         second: to_array(&second),
@@ -226,6 +235,7 @@ struct Stages<'a> {
     options: &'a PolylineOptions,
     /// The segment test of every new segment (line of sight, or clearance >= the radius).
     test: SegmentTest,
+    stop: &'a Interrupt<'a>,
 }
 
 impl Stages<'_> {
@@ -285,7 +295,7 @@ impl Stages<'_> {
         let mut total = length(&pts);
         let max_changes = 8 * pts.len() + 64;
         let (mut changes, mut i) = (0, 0);
-        while i + 1 < pts.len() && changes < max_changes {
+        while i + 1 < pts.len() && changes < max_changes && !self.stop.stopped() {
             let last = pts.len() - 1;
             // A segment at the path's start or goal can be no clearer than that fixed point.
             let mut target = c;
@@ -445,6 +455,7 @@ mod tests {
             &g,
             &crate::search::SearchOptions::default(),
             &mut ws,
+            &Interrupt::never(),
         )
         .ok()?;
         (out.status == crate::search::SearchStatus::Found).then(|| {
@@ -478,7 +489,7 @@ mod tests {
         flags[6 * n + 4] = true;
         let g = grid_from(n, flags);
         let path = astar_path(&g, [0, 4], [11, 4]).unwrap();
-        let field = ObstacleDistance::new(&g).unwrap();
+        let field = ObstacleDistance::new(&g, &Interrupt::never()).unwrap();
         let before = min_clear(&field, &path, 1.0);
         let out = polyline_optimise(&g, &path, &PolylineOptions::default()).unwrap();
         let after = min_clear(&field, &out.third, 1.0);
@@ -546,17 +557,17 @@ mod tests {
         let g = grid_from(7, (0..49).map(|i| i == 24).collect());
         let close = [[2.0, 1.0, 0.0], [2.0, 5.0, 0.0]];
         let opts = PolylineOptions::default();
-        assert!(polyline_optimise_radius(&g, &close, &opts, 0.5).is_ok());
-        let e = polyline_optimise_radius(&g, &close, &opts, 0.6)
+        assert!(polyline_optimise_radius(&g, &close, &opts, 0.5, &Interrupt::never()).is_ok());
+        let e = polyline_optimise_radius(&g, &close, &opts, 0.6, &Interrupt::never())
             .unwrap_err()
             .to_string();
         assert!(e.contains("segment 0") && e.contains("radius 0.6"), "{e}");
-        let e = polyline_optimise_radius(&g, &close, &opts, -1.0).unwrap_err();
+        let e = polyline_optimise_radius(&g, &close, &opts, -1.0, &Interrupt::never()).unwrap_err();
         assert!(e.to_string().starts_with("radius:"), "{e}");
         // Radius 0 is the line-of-sight version exactly.
         let path = astar_path(&g, [0, 0], [6, 6]).unwrap();
         assert_eq!(
-            polyline_optimise_radius(&g, &path, &opts, 0.0).unwrap(),
+            polyline_optimise_radius(&g, &path, &opts, 0.0, &Interrupt::never()).unwrap(),
             polyline_optimise(&g, &path, &opts).unwrap()
         );
     }
@@ -576,18 +587,18 @@ mod tests {
             use crate::search::{RadiusGrid, SearchOptions, SearchStatus, Workspace};
             let n = 16;
             let g = grid_from(n, flags);
-            let rg = RadiusGrid::new(&g, radius, false).unwrap();
+            let rg = RadiusGrid::new(&g, radius, false, &Interrupt::never()).unwrap();
             let (s, t) = ([2i64, 2], [13i64, 13]);
             prop_assume!(!rg.planning().is_blocked([2, 2, 0]) && !rg.planning().is_blocked([13, 13, 0]));
-            let out = rg.astar(&s, &t, &SearchOptions::default(), &mut Workspace::default()).unwrap();
+            let out = rg.astar(&s, &t, &SearchOptions::default(), &mut Workspace::default(), &Interrupt::never()).unwrap();
             prop_assume!(out.status == SearchStatus::Found);
             let path: Vec<[f64; 3]> = out.path.iter().map(|p| [p[0] as f64, p[1] as f64, 0.0]).collect();
             let opts = PolylineOptions { safety_distance: d, sample_interval: 0.25, clearance: c };
-            let stages = polyline_optimise_radius(&g, &path, &opts, radius).unwrap();
+            let stages = polyline_optimise_radius(&g, &path, &opts, radius, &Interrupt::never()).unwrap();
             for stage in [&stages.first, &stages.second, &stages.third] {
                 prop_assert_eq!(stage[0], path[0]);
                 prop_assert_eq!(stage[stage.len() - 1], path[path.len() - 1]);
-                let clear = path_clearance(&g, stage).unwrap();
+                let clear = path_clearance(&g, stage, &Interrupt::never()).unwrap();
                 prop_assert!(clear >= radius - 1e-9, "{} < {}", clear, radius);
                 prop_assert!(length(&pts(stage)) <= length(&pts(&path)) + 1e-9);
             }
@@ -608,7 +619,7 @@ mod tests {
             let Some(path) = astar_path(&g, [0, 0], [13, 13]) else { return Ok(()); };
             let opts = PolylineOptions { safety_distance: d, sample_interval: r, clearance: c };
             let out = polyline_optimise(&g, &path, &opts).unwrap();
-            let field = ObstacleDistance::new(&g).unwrap();
+            let field = ObstacleDistance::new(&g, &Interrupt::never()).unwrap();
             let input_clear = min_clear(&field, &path, c);
             for stage in [&out.first, &out.second, &out.third] {
                 prop_assert_eq!(stage[0], path[0]);

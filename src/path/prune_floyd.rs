@@ -14,6 +14,7 @@ use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::line_of_sight::check_point;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use crate::path::metrics::path_length;
 use nalgebra::Vector3;
@@ -42,22 +43,30 @@ pub fn prune_floyd(
     path: &[[f64; 3]],
     corner_cutting: bool,
 ) -> Result<Vec<[f64; 3]>> {
-    prune_floyd_with(grid, path, SegmentTest::LineOfSight { corner_cutting })
+    prune_floyd_with(
+        grid,
+        path,
+        SegmentTest::LineOfSight { corner_cutting },
+        &Interrupt::never(),
+    )
 }
 
 /// `prune_floyd` with the segment test `test`: with `SegmentTest::Radius(r)` every segment of
 /// the result has clearance >= r (up to `clearance::TOLERANCE`), except input segments that
-/// already fail it, kept unchanged.
+/// already fail it, kept unchanged. `stop` is polled every `interrupt::STRIDE` segment tests.
 pub fn prune_floyd_with(
     grid: &OccupancyGrid,
     path: &[[f64; 3]],
     test: SegmentTest,
+    stop: &Interrupt,
 ) -> Result<Vec<[f64; 3]>> {
     let pts = checked_path(grid, "path", path)?;
     let keep = drop_straight_runs(&pts);
-    let sees = |a: usize, b: usize| test.passes(grid, pts[a], pts[b], 0.0);
+    // Once stopped, every test passes: the scans end at once and the result is discarded.
+    let sees = |a: usize, b: usize| stop.stopped() || test.passes(grid, pts[a], pts[b], 0.0);
     let forward = shortcut_from_start(&keep, &sees);
     let backward = shortcut_from_goal(&keep, &sees);
+    stop.check()?;
     let to_points = |idx: Vec<usize>| idx.into_iter().map(|i| pts[i]).collect::<Vec<_>>();
     let (f, b) = (to_points(forward), to_points(backward));
     let (lf, lb) = (path_length(&f), path_length(&b));
@@ -350,15 +359,15 @@ mod tests {
         ) {
             let shape: &[usize] = if three_d { &[9, 10, 8] } else { &[20, 20] };
             let g = random_grid(shape, density, seed);
-            let big = inflate_to_squares(&g, radius).unwrap();
+            let big = inflate_to_squares(&g, radius, &Interrupt::never()).unwrap();
             let path = random_walk(&big, seed, 80, false);
             prop_assume!(!path.is_empty());
-            prop_assert!(path_clearance(&g, &path).unwrap() >= radius - 1e-9);
-            let out = prune_floyd_with(&g, &path, SegmentTest::new(radius, false).unwrap()).unwrap();
+            prop_assert!(path_clearance(&g, &path, &Interrupt::never()).unwrap() >= radius - 1e-9);
+            let out = prune_floyd_with(&g, &path, SegmentTest::new(radius, false).unwrap(), &Interrupt::never()).unwrap();
             prop_assert_eq!(out[0], path[0]);
             prop_assert_eq!(out[out.len() - 1], path[path.len() - 1]);
             prop_assert!(path_length(&out) <= path_length(&path) * (1.0 + 1e-12) + 1e-12);
-            let c = path_clearance(&g, &out).unwrap();
+            let c = path_clearance(&g, &out, &Interrupt::never()).unwrap();
             prop_assert!(c >= radius - 1e-9, "{} < {}", c, radius);
         }
     }

@@ -195,6 +195,12 @@ pub fn rows_array<'py, T: Coordinate, const N: usize>(
         .into_any())
 }
 
+/// `err` of the same exception type with its message prefixed by `what: ` (which query, which
+/// scenario of a batch).
+pub fn prefixed(py: Python<'_>, what: &str, err: PyErr) -> PyErr {
+    PyErr::from_type(err.get_type(py), format!("{what}: {}", err.value(py)))
+}
+
 pub fn type_name(v: &Bound<'_, PyAny>) -> String {
     v.get_type()
         .name()

@@ -1,14 +1,15 @@
 //! Bindings of method 2: the three-stage polyline optimisation, the potential fields and the
 //! fusion simulator. The configuration is any Python object with `FusionConfig`'s attributes
 //! (uavplan.fusion.FusionConfig); it is read and validated here, once per call.
-use super::convert::{cell, path_points, point, rows_array, type_name};
+use super::convert::{cell, path_points, point, prefixed, rows_array, type_name};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use crate::field::FieldKind;
 use crate::fusion::{
     plan_global, simulate_many, FusionConfig, FusionOutcome, GlobalPlan, Motion, MovingObstacle,
 };
 use crate::grid::ObstacleDistance;
-use crate::path::polyline::{polyline_optimise as optimise, PolylineOptions};
+use crate::path::polyline::{polyline_optimise_radius, PolylineOptions};
 use crate::search::Heuristic;
 use crate::CoreError;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -187,7 +188,9 @@ pub fn polyline_optimise<'py>(
         sample_interval,
         clearance,
     };
-    let stages = py.detach(|| optimise(g, &pts, &opts))?;
+    let stages = detach(py, |stop| {
+        polyline_optimise_radius(g, &pts, &opts, 0.0, stop)
+    })?;
     (
         rows_array(py, &stages.first, 2)?,
         rows_array(py, &stages.second, 2)?,
@@ -220,20 +223,23 @@ pub fn segment_clearances<'py>(
             "cap: must be a number >= 0 (or inf), got {cap}"
         )));
     }
-    let field = ObstacleDistance::new(g)?;
     let p: Vec<nalgebra::Vector2<f64>> = pts
         .iter()
         .map(|q| nalgebra::Vector2::new(q[0], q[1]))
         .collect();
-    let out: Vec<f64> = py.detach(|| {
+    let out: Vec<f64> = detach(py, |stop| {
+        let field = ObstacleDistance::new(g, stop)?;
         if p.len() == 1 {
-            vec![field.clearance(p[0], cap)]
-        } else {
-            p.windows(2)
-                .map(|w| field.segment_clearance(w[0], w[1], cap))
-                .collect()
+            return Ok::<_, CoreError>(vec![field.clearance(p[0], cap)]);
         }
-    });
+        p.windows(2)
+            .enumerate()
+            .map(|(i, w)| {
+                stop.tick(i as u64)?;
+                Ok(field.segment_clearance(w[0], w[1], cap))
+            })
+            .collect()
+    })?;
     Ok(PyArray1::from_vec(py, out).into_any())
 }
 
@@ -281,8 +287,10 @@ pub fn apf_field<'py>(
             "obstacles: centres must be finite and radii finite numbers >= 0",
         ));
     }
-    let statics = ObstacleDistance::new(g)?;
-    let s = cfg.field.evaluate(q, target, Some(&statics), &moving);
+    let s = detach(py, |stop| {
+        let statics = ObstacleDistance::new(g, stop)?;
+        Ok::<_, CoreError>(cfg.field.evaluate(q, target, Some(&statics), &moving))
+    })?;
     let vec2 = |v: nalgebra::Vector2<f64>| PyArray1::from_vec(py, vec![v.x, v.y]);
     (
         s.potential,
@@ -368,20 +376,20 @@ pub fn fusion_run<'py>(
     let scenarios = self::scenarios(scenarios)?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let (plan, outcomes) = py
-        .detach(|| {
-            let plan = pool.with(|ws| plan_global(grid, &s, &t, &cfg, ws))?;
-            let outcomes = simulate_many(grid, &plan, &scenarios, &cfg);
-            Ok::<_, CoreError>((plan, outcomes))
-        })
-        .map_err(polyline_error)?;
+    let (plan, outcomes) = detach(py, |stop| {
+        let plan = pool
+            .with(|ws| plan_global(grid, &s, &t, &cfg, ws, stop))
+            .map_err(polyline_error)?;
+        let outcomes = simulate_many(grid, &plan, &scenarios, &cfg, stop)?;
+        Ok::<_, PyErr>((plan, outcomes))
+    })?;
     let many = outcomes.len() > 1;
     let list = PyList::empty(py);
     for (i, o) in outcomes.into_iter().enumerate() {
         let o = o.map_err(|e| {
             let err: PyErr = e.into();
             if many {
-                PyValueError::new_err(format!("scenarios[{i}]: {}", err.value(py)))
+                prefixed(py, &format!("scenarios[{i}]"), err)
             } else {
                 err
             }

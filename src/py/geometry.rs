@@ -1,6 +1,7 @@
 //! Bindings of the geometric queries: line of sight, clearance, path metrics, distance transform.
 use super::convert::{path_points, point};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use crate::grid::{clearance::path_clearance, distance, line_of_sight::check_point};
 use crate::path::metrics;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
@@ -31,7 +32,7 @@ pub fn clearance(
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
     let pts = super::path::points("path", path, g)?;
-    Ok(py.detach(|| path_clearance(g, &pts))?)
+    detach(py, |stop| path_clearance(g, &pts, stop))
 }
 
 #[pyfunction]
@@ -51,8 +52,10 @@ pub fn squared_distance_to_obstacles<'py>(
     grid: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let g = PyOccupancyGrid::coerce(grid)?;
-    let inner = g.get().grid.clone();
-    let d = py.detach(move || distance::squared_distance_to_obstacles(&inner));
+    let grid = &*g.get().grid;
+    let d = detach(py, |stop| {
+        distance::squared_distance_to_obstacles(grid, stop)
+    })?;
     Ok(PyArray1::from_vec(py, d)
         .reshape(g.get().grid.shape().to_vec())?
         .into_any())

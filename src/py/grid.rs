@@ -1,6 +1,7 @@
 //! `uavplan.OccupancyGrid`: a NumPy array taken once into core storage, with the search
 //! workspaces that repeated queries on it reuse.
 use super::convert::{real, type_name};
+use super::interrupt::detach;
 use crate::grid::{distance, heights, OccupancyGrid};
 use crate::search::WorkspacePool;
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -272,7 +273,7 @@ impl PyOccupancyGrid {
 
     /// The grid as a new bool array indexed `[x, y]` / `[x, y, z]`, True = blocked.
     fn to_numpy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let flags = self.grid.blocked_flags();
+        let flags = self.grid.blocked_flags()?;
         Ok(PyArray1::from_vec(py, flags)
             .reshape(self.grid.shape().to_vec())?
             .into_any())
@@ -297,11 +298,11 @@ impl PyOccupancyGrid {
     /// centres: a cell becomes blocked when a blocked cell's centre lies within `radius` of its
     /// centre. Not a clearance guarantee for segments (a path on it can pass closer than
     /// `radius` to a blocked square); for that, pass `radius=` to the planners. Computed with one
-    /// exact distance transform; the interpreter is released meanwhile.
+    /// exact distance transform; the interpreter is released meanwhile and Ctrl-C interrupts it.
     fn inflate(&self, py: Python<'_>, radius: &Bound<'_, PyAny>) -> PyResult<Self> {
         let radius = real("radius", radius)?;
-        let grid = self.grid.clone();
-        let out = py.detach(move || distance::inflate(&grid, radius))?;
+        let grid = &*self.grid;
+        let out = detach(py, |stop| distance::inflate(grid, radius, stop))?;
         Ok(Self::wrap(out))
     }
 
@@ -320,8 +321,10 @@ impl PyOccupancyGrid {
             .transpose()?
             .unwrap_or(0.0);
         let ceiling = ceiling.map(|v| real("ceiling", v)).transpose()?;
-        let grid = self.grid.clone();
-        let out = py.detach(move || heights::with_heights(&grid, min_agl, ceiling))?;
+        let grid = &*self.grid;
+        let out = detach(py, |stop| {
+            heights::with_heights(grid, min_agl, ceiling, stop)
+        })?;
         Ok(Self::wrap(out))
     }
 

@@ -4,6 +4,7 @@ mod convert;
 mod fusion;
 mod geometry;
 mod grid;
+mod interrupt;
 mod path;
 mod search;
 mod terrain3d;

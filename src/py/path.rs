@@ -2,6 +2,7 @@
 //! `radius` (exact clearance of the continuous result; 0 = line of sight under the corner rule).
 use super::convert::{path_points, rows_array, type_name};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
 use crate::path::prune_floyd as floyd;
@@ -25,7 +26,7 @@ pub fn prune_floyd<'py>(
     let g = &*g.get().grid;
     let pts = points("path", path, g)?;
     let test = SegmentTest::new(radius, corner_cutting)?;
-    let out = py.detach(|| floyd::prune_floyd_with(g, &pts, test))?;
+    let out = detach(py, |stop| floyd::prune_floyd_with(g, &pts, test, stop))?;
     rows_array(py, &out, g.ndim())
 }
 
@@ -65,7 +66,7 @@ pub fn bspline<'py>(
         max_repairs,
         radius,
     };
-    let s = py.detach(|| smooth::bspline(g, &pts, &opts))?;
+    let s = detach(py, |stop| smooth::bspline(g, &pts, &opts, stop))?;
     let d = g.ndim();
     (
         rows_array(py, &s.points, d)?,

@@ -1,6 +1,8 @@
-//! Bindings of the A* search: one query, or many in parallel, with the interpreter released.
-use super::convert::{cell, cells, positive_count, real, rows_array};
+//! Bindings of the A* search: one query, or many in parallel, with the interpreter released and
+//! Ctrl-C able to stop them.
+use super::convert::{cell, cells, positive_count, prefixed, real, rows_array};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use crate::path::metrics;
 use crate::search::{Heuristic, Neighborhood, RadiusGrid, SearchOptions, SearchOutcome, Weighting};
 use pyo3::exceptions::PyValueError;
@@ -143,9 +145,9 @@ pub fn search<'py>(
     .options()?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let out = py.detach(|| {
-        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting)?;
-        pool.with(|ws| rg.astar(&s, &t, &opts, ws))
+    let out = detach(py, |stop| {
+        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?;
+        pool.with(|ws| rg.astar(&s, &t, &opts, ws, stop))
     })?;
     outcome(py, out, grid.ndim())
 }
@@ -199,26 +201,16 @@ pub fn search_many<'py>(
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
-    let results = py.detach(|| {
-        RadiusGrid::new(grid, radius, opts.corner_cutting)
-            .map(|rg| rg.astar_many(&queries, &opts, pool))
+    let results = detach(py, |stop| {
+        RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?
+            .astar_many(&queries, &opts, pool, stop)
     })?;
     results
         .into_iter()
         .enumerate()
         .map(|(i, r)| match r {
             Ok(o) => outcome(py, o, grid.ndim()),
-            Err(e) => {
-                let err: PyErr = e.into();
-                let msg = format!("query {i}: {}", err.value(py));
-                Err(
-                    if err.is_instance_of::<pyo3::exceptions::PyIndexError>(py) {
-                        pyo3::exceptions::PyIndexError::new_err(msg)
-                    } else {
-                        PyValueError::new_err(msg)
-                    },
-                )
-            }
+            Err(e) => Err(prefixed(py, &format!("query {i}"), e.into())),
         })
         .collect()
 }

@@ -3,6 +3,7 @@
 //! plain tuple that `uavplan.methods.terrain_3d` wraps in a frozen result.
 use super::convert::{cell, path_points, rows_array};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use crate::grid::terrain::{self, Terrain};
 use crate::sampling::{self, RrtOptions, RrtVariant};
 use crate::search::WorkspacePool;
@@ -25,7 +26,9 @@ pub fn paper_terrain(
     no_fly: bool,
     seed: u64,
 ) -> PyResult<PyOccupancyGrid> {
-    let grid = py.detach(|| Terrain::paper(k, seed).and_then(|t| t.build(size, no_fly)))?;
+    let grid = detach(py, |stop| {
+        Terrain::paper(k, seed).and_then(|t| t.build(size, no_fly, stop))
+    })?;
     Ok(PyOccupancyGrid {
         grid: Arc::new(grid),
         pool: Arc::new(WorkspacePool::default()),
@@ -42,7 +45,7 @@ pub fn paper_terrain_surface<'py>(
     seed: u64,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let t = Terrain::paper(k, seed)?;
-    let heights = py.detach(|| t.surface_grid(size))?;
+    let heights = detach(py, |stop| t.surface_grid(size, stop))?;
     let s = size as f64 / terrain::PAPER_SIZE as f64;
     let zones: Vec<(f64, f64, f64, f64)> = t
         .no_fly
@@ -114,7 +117,7 @@ pub fn rrt<'py>(
         radius,
     };
     let grid = &*g.get().grid;
-    let o = py.detach(|| sampling::rrt(grid, &s, &t, &opts))?;
+    let o = detach(py, |stop| sampling::rrt(grid, &s, &t, &opts, stop))?;
     (
         o.status.as_str(),
         rows_array(py, &o.path, grid.ndim())?,
@@ -183,7 +186,7 @@ pub fn aco<'py>(
         radius,
     };
     let grid = &*g.get().grid;
-    let o = py.detach(|| swarm::aco(grid, &s, &t, &opts))?;
+    let o = detach(py, |stop| swarm::aco(grid, &s, &t, &opts, stop))?;
     let d = grid.ndim();
     (
         o.status.as_str(),
@@ -233,7 +236,7 @@ pub fn bezier<'py>(
         max_rounds,
         radius,
     };
-    let o = py.detach(|| bezier_smooth(grid, &pts, &opts))?;
+    let o = detach(py, |stop| bezier_smooth(grid, &pts, &opts, stop))?;
     let flat: Vec<f64> = o
         .controls
         .iter()

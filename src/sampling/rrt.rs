@@ -26,7 +26,9 @@
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
+use crate::memory;
 use crate::rng::Rng;
 use crate::search::radius::{check_clear_cell, check_radius};
 use crate::search::{check_time_limit, SearchStatus, StopReason};
@@ -141,12 +143,14 @@ struct Vertex {
     cost: f64,
 }
 
-/// Plans from cell `start` to cell `goal` (integer coordinates, `ndim` of them).
+/// Plans from cell `start` to cell `goal` (integer coordinates, `ndim` of them). `stop` is
+/// polled, and the tree's room for the next samples allocated fallibly, every `STRIDE` samples.
 pub fn rrt(
     grid: &OccupancyGrid,
     start: &[i64],
     goal: &[i64],
     opts: &RrtOptions,
+    stop: &Interrupt,
 ) -> Result<RrtOutcome> {
     let clock = Instant::now();
     opts.validate()?;
@@ -197,6 +201,13 @@ pub fn rrt(
         if samples % 256 == 0 && opts.time_limit_s.is_some_and(over_time) {
             stopped_by = StopReason::TimeLimit;
             break;
+        }
+        if samples % STRIDE == 0 {
+            stop.check()?;
+            memory::reserve("RRT tree", &mut tree, STRIDE as usize)?;
+            if star {
+                memory::reserve("RRT* children", &mut children, STRIDE as usize)?;
+            }
         }
         samples += 1;
         let target = if rng.uniform() < opts.goal_bias {
@@ -504,9 +515,9 @@ mod tests {
                 seed: 11,
                 ..Default::default()
             };
-            let a = rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o).unwrap();
+            let a = rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o, &Interrupt::never()).unwrap();
             check_path(&grid, &a, [2.0, 2.0, 5.0], [28.0, 2.0, 5.0]);
-            let b = rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o).unwrap();
+            let b = rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o, &Interrupt::never()).unwrap();
             assert_eq!((a.path.clone(), a.examined), (b.path, b.examined));
             // RRT stops at its first connection; RRT* spends the whole budget.
             match variant {
@@ -537,12 +548,24 @@ mod tests {
         };
         let (mut plain, mut better) = (0.0, 0.0);
         for seed in 0..5 {
-            plain += rrt(&grid, &[0, 0], &[39, 39], &RrtOptions { seed, ..base })
-                .unwrap()
-                .cost;
-            better += rrt(&grid, &[0, 0], &[39, 39], &RrtOptions { seed, ..star })
-                .unwrap()
-                .cost;
+            plain += rrt(
+                &grid,
+                &[0, 0],
+                &[39, 39],
+                &RrtOptions { seed, ..base },
+                &Interrupt::never(),
+            )
+            .unwrap()
+            .cost;
+            better += rrt(
+                &grid,
+                &[0, 0],
+                &[39, 39],
+                &RrtOptions { seed, ..star },
+                &Interrupt::never(),
+            )
+            .unwrap()
+            .cost;
         }
         assert!(better < plain, "{better} vs {plain}");
         assert!(better / 5.0 < 1.1 * 39.0 * 2f64.sqrt());
@@ -560,7 +583,7 @@ mod tests {
             max_samples: 500,
             ..Default::default()
         };
-        let r = rrt(&grid, &[0, 0], &[9, 9], &o).unwrap();
+        let r = rrt(&grid, &[0, 0], &[9, 9], &o, &Interrupt::never()).unwrap();
         assert_eq!(r.status, SearchStatus::BudgetExhausted);
         assert_eq!((r.stopped_by, r.samples), (StopReason::Budget, 500));
         assert!(r.path.is_empty() && r.cost.is_infinite());
@@ -570,7 +593,7 @@ mod tests {
             time_limit_s: Some(f64::MIN_POSITIVE),
             ..o
         };
-        let t = rrt(&grid, &[0, 0], &[9, 9], &clock).unwrap();
+        let t = rrt(&grid, &[0, 0], &[9, 9], &clock, &Interrupt::never()).unwrap();
         assert_eq!(t.status, SearchStatus::BudgetExhausted);
         assert_eq!((t.stopped_by, t.samples), (StopReason::TimeLimit, 0));
         for bad in [
@@ -600,7 +623,7 @@ mod tests {
                 ..o
             },
         ] {
-            assert!(rrt(&grid, &[0, 0], &[9, 9], &bad).is_err());
+            assert!(rrt(&grid, &[0, 0], &[9, 9], &bad, &Interrupt::never()).is_err());
         }
         let e = rrt(
             &grid,
@@ -610,6 +633,7 @@ mod tests {
                 max_samples: u64::MAX,
                 ..o
             },
+            &Interrupt::never(),
         )
         .unwrap_err()
         .to_string();
@@ -619,8 +643,8 @@ mod tests {
                 && e.contains(&u64::MAX.to_string()),
             "{e}"
         );
-        assert!(rrt(&grid, &[5, 0], &[9, 9], &o).is_err());
-        let same = rrt(&grid, &[0, 0], &[0, 0], &o).unwrap();
+        assert!(rrt(&grid, &[5, 0], &[9, 9], &o, &Interrupt::never()).is_err());
+        let same = rrt(&grid, &[0, 0], &[0, 0], &o, &Interrupt::never()).unwrap();
         assert_eq!(
             (same.status, same.path.len(), same.cost, same.stopped_by),
             (SearchStatus::Found, 1, 0.0, StopReason::Goal)
@@ -643,15 +667,18 @@ mod tests {
                 &[2, 2, 5],
                 &[28, 2, 5],
                 &RrtOptions { radius: 0.0, ..o },
+                &Interrupt::never(),
             );
             assert_eq!(
                 zero.unwrap().path,
-                rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o).unwrap().path
+                rrt(&grid, &[2, 2, 5], &[28, 2, 5], &o, &Interrupt::never())
+                    .unwrap()
+                    .path
             );
             let r = RrtOptions { radius: 1.5, ..o };
-            let out = rrt(&grid, &[2, 3, 5], &[28, 3, 5], &r).unwrap();
+            let out = rrt(&grid, &[2, 3, 5], &[28, 3, 5], &r, &Interrupt::never()).unwrap();
             assert_eq!(out.status, SearchStatus::Found);
-            let c = path_clearance(&grid, &out.path).unwrap();
+            let c = path_clearance(&grid, &out.path, &Interrupt::never()).unwrap();
             assert!(c >= 1.5 - 1e-9, "{c}");
             // The gap is y in [23.5, 29.5]: with radius 1.5 the path passes at y >= 25.
             assert!(out.path.iter().any(|p| p[1] >= 25.0 - 1e-9));
@@ -665,8 +692,11 @@ mod tests {
             radius: 1.5,
             ..Default::default()
         };
-        let msg =
-            |s: &[i64], g: &[i64], o: &RrtOptions| rrt(&grid, s, g, o).unwrap_err().to_string();
+        let msg = |s: &[i64], g: &[i64], o: &RrtOptions| {
+            rrt(&grid, s, g, o, &Interrupt::never())
+                .unwrap_err()
+                .to_string()
+        };
         assert!(msg(&[0, 5, 5], &[28, 5, 5], &o)
             .starts_with("start: cell (0, 5, 5) is closer than radius 1.5"));
         assert!(msg(&[2, 5, 5], &[14, 5, 5], &o).starts_with("goal:"));

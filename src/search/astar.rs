@@ -9,6 +9,7 @@ use super::weighting::{WeightPlan, Weighting};
 use super::workspace::{NodeStore, Store, Workspace, NO_PARENT};
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
 use std::time::Instant;
 
@@ -92,13 +93,15 @@ impl Keyed for OpenEntry {
 }
 
 /// Plans from `start` to `goal` (cell coordinates, `ndim` of them). Validates its input and
-/// returns an error rather than panicking; "no path" is a status.
+/// returns an error rather than panicking; "no path" is a status. `stop` is polled every
+/// `interrupt::STRIDE` expansions.
 pub fn astar(
     grid: &OccupancyGrid,
     start: &[i64],
     goal: &[i64],
     options: &SearchOptions,
     ws: &mut Workspace,
+    stop: &Interrupt,
 ) -> Result<SearchOutcome> {
     let clock = Instant::now();
     options.validate(grid)?;
@@ -120,14 +123,15 @@ pub fn astar(
         corner_cutting: options.corner_cutting,
         five_direction: matches!(options.neighborhood, Neighborhood::FiveDirection { .. }),
         budget,
+        stop,
     };
-    let mut out = search(&query, ws);
+    let mut out = search(&query, ws)?;
     if out.status == SearchStatus::NoPath
         && options.neighborhood == (Neighborhood::FiveDirection { strict: false })
     {
         query.five_direction = false;
         query.budget = budget.map(|b| b.saturating_sub(out.expanded).max(1));
-        let full = search(&query, ws);
+        let full = search(&query, ws)?;
         out = SearchOutcome {
             expanded: out.expanded + full.expanded,
             generated: out.generated + full.generated,
@@ -151,10 +155,11 @@ struct Query<'a> {
     corner_cutting: bool,
     five_direction: bool,
     budget: Option<u64>,
+    stop: &'a Interrupt<'a>,
 }
 
-fn search(query: &Query<'_>, ws: &mut Workspace) -> SearchOutcome {
-    let (store, open) = ws.prepare(query.grid);
+fn search(query: &Query<'_>, ws: &mut Workspace) -> Result<SearchOutcome> {
+    let (store, open) = ws.prepare(query.grid)?;
     match (store, query.grid.ndim() == 3) {
         (Store::Dense(nodes), false) => run::<_, false>(query, nodes, open),
         (Store::Dense(nodes), true) => run::<_, true>(query, nodes, open),
@@ -167,7 +172,7 @@ fn run<S: NodeStore, const THREE: bool>(
     query: &Query<'_>,
     nodes: &mut S,
     open: &mut OpenList<OpenEntry>,
-) -> SearchOutcome {
+) -> Result<SearchOutcome> {
     let Query {
         grid,
         start,
@@ -184,6 +189,7 @@ fn run<S: NodeStore, const THREE: bool>(
     let cells = grid.cells();
     let table =
         (grid.ndim() == 2).then(|| grid.move_bits(query.corner_cutting, |g| move_table(g, moves)));
+    let table = table.transpose()?;
     let budget = query.budget.unwrap_or(u64::MAX);
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
@@ -205,6 +211,10 @@ fn run<S: NodeStore, const THREE: bool>(
         node.closed = true;
         let gcur = node.g;
         expanded += 1;
+        if expanded % STRIDE == 0 {
+            query.stop.check()?;
+            nodes.reserve()?;
+        }
         if here == goal_idx {
             status = SearchStatus::Found;
             break;
@@ -277,7 +287,7 @@ fn run<S: NodeStore, const THREE: bool>(
     } else {
         (Vec::new(), f64::INFINITY)
     };
-    SearchOutcome {
+    Ok(SearchOutcome {
         status,
         path,
         cost,
@@ -286,7 +296,7 @@ fn run<S: NodeStore, const THREE: bool>(
         elapsed_s: 0.0,
         fallback_used: false,
         memory_bytes,
-    }
+    })
 }
 
 #[cfg(test)]
@@ -294,7 +304,8 @@ mod tests {
     use super::*;
 
     fn run(grid: &OccupancyGrid, s: &[i64], g: &[i64], o: SearchOptions) -> SearchOutcome {
-        astar(grid, s, g, &o, &mut Workspace::default()).unwrap()
+        let stop = Interrupt::never();
+        astar(grid, s, g, &o, &mut Workspace::default(), &stop).unwrap()
     }
 
     /// Reference Dijkstra over an explicit edge list (independent of the search's move table).
@@ -454,23 +465,24 @@ mod tests {
     #[test]
     fn rejects_bad_options() {
         let grid = OccupancyGrid::empty(&[4, 4, 4]).unwrap();
-        let mut ws = Workspace::default();
+        let (mut ws, stop) = (Workspace::default(), Interrupt::never());
         let five = SearchOptions {
             neighborhood: Neighborhood::FiveDirection { strict: true },
             ..Default::default()
         };
-        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &five, &mut ws).is_err());
+        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &five, &mut ws, &stop).is_err());
         let zero = SearchOptions {
             max_expansions: Some(0),
             ..Default::default()
         };
-        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &zero, &mut ws).is_err());
+        assert!(astar(&grid, &[0, 0, 0], &[1, 1, 1], &zero, &mut ws, &stop).is_err());
         assert!(astar(
             &grid,
             &[0, 0],
             &[1, 1, 1],
             &SearchOptions::default(),
-            &mut ws
+            &mut ws,
+            &stop
         )
         .is_err());
     }

@@ -1,6 +1,8 @@
 //! Moves of the search: 8-connected in 2D, 26-connected in 3D, and the paper's five-direction
 //! rule (Table 1).
+use crate::error::Result;
 use crate::grid::OccupancyGrid;
+use crate::memory;
 use std::f64::consts::SQRT_2;
 
 /// Which neighbours a node expands.
@@ -155,11 +157,11 @@ impl MoveSet {
 
 /// `MoveSet::legal` for every stored cell of a 2D grid (border cells get 0), from each cell's
 /// 3x3 occupancy pattern and a 512-entry table.
-pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Vec<u8> {
+pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Result<Vec<u8>> {
     let cells = grid.cells();
     let [px, py, _] = grid.padded_dims();
     let patterns = moves.pattern_table_2d();
-    let mut table = vec![0u8; cells.len()];
+    let mut table = memory::filled("move table", cells.len(), 0u8)?;
     for x in 1..px - 1 {
         let column = |x: usize| &cells[x * py..(x + 1) * py];
         let (west, mid, east) = (column(x - 1), column(x), column(x + 1));
@@ -173,7 +175,7 @@ pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Vec<u8> {
             row[y] = patterns[(bits(west) | bits(mid) << 3 | bits(east) << 6) as usize];
         }
     }
-    table
+    Ok(table)
 }
 
 /// The angle alpha of Table 1: clockwise from the O2 (+y) direction to the vector (dx, dy), in
@@ -237,7 +239,7 @@ mod tests {
         let g = OccupancyGrid::from_blocked(&[20, 20], flags).unwrap();
         for cc in [false, true] {
             let set = moves(&g, cc);
-            let table = move_table(&g, &set);
+            let table = move_table(&g, &set).unwrap();
             for px in 1..21 {
                 for py in 1..21 {
                     let i = g.padded_index([px, py, 0]);

@@ -18,6 +18,7 @@ use super::workspace::{Workspace, WorkspacePool};
 use crate::error::Result;
 use crate::grid::clearance::{inflate_to_squares, path_clearance, segment_clearance, TOLERANCE};
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use rayon::prelude::*;
 
@@ -78,10 +79,15 @@ pub fn check_clear_cell(
 
 impl<'g> RadiusGrid<'g> {
     /// Validates `radius` and the corner rule (`check_radius`) and inflates once.
-    pub fn new(grid: &'g OccupancyGrid, radius: f64, corner_cutting: bool) -> Result<Self> {
+    pub fn new(
+        grid: &'g OccupancyGrid,
+        radius: f64,
+        corner_cutting: bool,
+        stop: &Interrupt,
+    ) -> Result<Self> {
         check_radius(radius, corner_cutting)?;
         let inflated = (radius > 0.0)
-            .then(|| inflate_to_squares(grid, radius))
+            .then(|| inflate_to_squares(grid, radius, stop))
             .transpose()?;
         Ok(Self {
             grid,
@@ -100,7 +106,7 @@ impl<'g> RadiusGrid<'g> {
     pub fn check(&self, what: &str, p: &[i64]) -> Result<()> {
         let q = self.grid.free_cell(what, p)?;
         if self.planning().is_blocked(q.map(|v| v as i64)) {
-            let clear = path_clearance(self.grid, &[q.map(|v| v as f64)])?;
+            let clear = path_clearance(self.grid, &[q.map(|v| v as f64)], &Interrupt::never())?;
             return Err(too_close(what, p, clear, self.radius));
         }
         Ok(())
@@ -113,23 +119,31 @@ impl<'g> RadiusGrid<'g> {
         goal: &[i64],
         options: &SearchOptions,
         ws: &mut Workspace,
+        stop: &Interrupt,
     ) -> Result<SearchOutcome> {
+        stop.check()?;
         self.check("start", start)?;
         self.check("goal", goal)?;
-        astar(self.planning(), start, goal, options, ws)
+        astar(self.planning(), start, goal, options, ws, stop)
     }
 
-    /// Many queries in parallel on all cores; each result is that query's own `Result`.
+    /// Many queries in parallel on all cores; each result is that query's own `Result`, all of
+    /// them discarded when `stop` interrupts the run.
     pub fn astar_many(
         &self,
         queries: &[(Vec<i64>, Vec<i64>)],
         options: &SearchOptions,
         pool: &WorkspacePool,
-    ) -> Vec<Result<SearchOutcome>> {
-        queries
-            .par_iter()
-            .map(|(s, g)| pool.with(|ws| self.astar(s, g, options, ws)))
-            .collect()
+        stop: &Interrupt,
+    ) -> Result<Vec<Result<SearchOutcome>>> {
+        let results: Vec<_> = stop.join(|| {
+            queries
+                .par_iter()
+                .map(|(s, g)| pool.with(|ws| self.astar(s, g, options, ws, stop)))
+                .collect()
+        });
+        stop.check()?;
+        Ok(results)
     }
 }
 
@@ -148,7 +162,7 @@ mod tests {
     #[test]
     fn errors_name_the_argument() {
         let g = grid2(9, &[[4, 4]]);
-        let bad = |r: f64, cc: bool| match RadiusGrid::new(&g, r, cc) {
+        let bad = |r: f64, cc: bool| match RadiusGrid::new(&g, r, cc, &Interrupt::never()) {
             Err(crate::CoreError::InvalidArgument(m)) => m,
             _ => panic!("accepted radius {r}"),
         };
@@ -156,19 +170,27 @@ mod tests {
         assert!(bad(f64::NAN, false).starts_with("radius:"));
         assert!(bad(f64::INFINITY, false).starts_with("radius:"));
         assert!(bad(1.0, true).contains("corner_cutting=False"));
-        assert!(RadiusGrid::new(&g, 0.0, true).is_ok());
-        let rg = RadiusGrid::new(&g, 1.5, false).unwrap();
+        assert!(RadiusGrid::new(&g, 0.0, true, &Interrupt::never()).is_ok());
+        let rg = RadiusGrid::new(&g, 1.5, false, &Interrupt::never()).unwrap();
         let mut ws = Workspace::default();
         let opts = SearchOptions::default();
-        let msg = rg.astar(&[4, 5], &[1, 1], &opts, &mut ws).unwrap_err();
+        let msg = rg
+            .astar(&[4, 5], &[1, 1], &opts, &mut ws, &Interrupt::never())
+            .unwrap_err();
         assert!(msg
             .to_string()
             .starts_with("start: cell (4, 5) is closer than radius 1.5"));
-        let msg = rg.astar(&[1, 1], &[0, 3], &opts, &mut ws).unwrap_err();
+        let msg = rg
+            .astar(&[1, 1], &[0, 3], &opts, &mut ws, &Interrupt::never())
+            .unwrap_err();
         assert!(msg.to_string().starts_with("goal:"), "{msg}");
-        let out = rg.astar(&[1, 1], &[7, 7], &opts, &mut ws).unwrap();
+        let out = rg
+            .astar(&[1, 1], &[7, 7], &opts, &mut ws, &Interrupt::never())
+            .unwrap();
         assert_eq!(out.status, SearchStatus::Found);
-        assert!(path_clearance(&g, &cells_to_points(&out.path)).unwrap() >= 1.5);
+        assert!(
+            path_clearance(&g, &cells_to_points(&out.path), &Interrupt::never()).unwrap() >= 1.5
+        );
         // The check without an inflation agrees with the inflation's and says the same.
         for p in [[4, 5], [1, 1], [0, 3], [2, 4], [6, 6]] {
             let by_grid = rg.check("start", &p).map_err(|e| e.to_string());
@@ -185,7 +207,7 @@ mod tests {
     fn the_adaptive_weighting_keeps_the_radius() {
         use crate::search::Weighting;
         let g = grid2(20, &[[8, 8], [8, 9], [9, 8], [12, 3], [3, 12]]);
-        let rg = RadiusGrid::new(&g, 1.2, false).unwrap();
+        let rg = RadiusGrid::new(&g, 1.2, false, &Interrupt::never()).unwrap();
         let opts = SearchOptions {
             weighting: Weighting::Adaptive {
                 w_max: 2.0,
@@ -195,10 +217,19 @@ mod tests {
             ..SearchOptions::default()
         };
         let out = rg
-            .astar(&[2, 2], &[17, 17], &opts, &mut Workspace::default())
+            .astar(
+                &[2, 2],
+                &[17, 17],
+                &opts,
+                &mut Workspace::default(),
+                &Interrupt::never(),
+            )
             .unwrap();
         assert_eq!(out.status, SearchStatus::Found);
-        assert!(path_clearance(&g, &cells_to_points(&out.path)).unwrap() >= 1.2 - 1e-9);
+        assert!(
+            path_clearance(&g, &cells_to_points(&out.path), &Interrupt::never()).unwrap()
+                >= 1.2 - 1e-9
+        );
     }
 
     proptest! {
@@ -223,7 +254,7 @@ mod tests {
                 s % 16 < density
             }).collect();
             let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
-            let rg = RadiusGrid::new(&g, radius, false).unwrap();
+            let rg = RadiusGrid::new(&g, radius, false, &Interrupt::never()).unwrap();
             let free: Vec<[i64; 3]> = (0..n)
                 .map(|i| {
                     let c = if three_d { [i / 56, i / 7 % 8, i % 7] } else { [i / 13, i % 13, 0] };
@@ -235,9 +266,9 @@ mod tests {
             let d = shape.len();
             let (a, b) = (&free[0][..d], &free[free.len() - 1][..d]);
             let mut ws = Workspace::default();
-            let out = rg.astar(a, b, &SearchOptions::default(), &mut ws).unwrap();
+            let out = rg.astar(a, b, &SearchOptions::default(), &mut ws, &Interrupt::never()).unwrap();
             if out.status == SearchStatus::Found {
-                let c = path_clearance(&g, &cells_to_points(&out.path)).unwrap();
+                let c = path_clearance(&g, &cells_to_points(&out.path), &Interrupt::never()).unwrap();
                 prop_assert!(c >= radius - 1e-9, "{} < {}", c, radius);
             }
         }

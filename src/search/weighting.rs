@@ -83,7 +83,7 @@ impl Weighting {
                 obstacle_factor: true,
                 ..
             } => {
-                let counts = grid.obstacle_counts().ok_or_else(|| {
+                let counts = grid.obstacle_counts()?.ok_or_else(|| {
                     invalid!("weighting: the obstacle ratio P is defined for 2D grids only")
                 })?;
                 let (a, b) = ([start[0], start[1]], [goal[0], goal[1]]);

@@ -2,7 +2,10 @@
 //! records with generation stamps for 2D grids, and bricks allocated on first touch for 3D
 //! grids, so a query on a 500^3 grid pays for the region it explores, not for 125 million
 //! voxels, and a short query on a large voxel map does not first initialise a record per voxel.
+use crate::error::Result;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::STRIDE;
+use crate::memory;
 use std::sync::Mutex;
 
 use super::astar::OpenEntry;
@@ -32,6 +35,10 @@ pub(crate) trait NodeStore {
     /// The record of the cell at storage index `idx` (padded coordinates `q`).
     fn node(&mut self, idx: usize, q: [u32; 3]) -> &mut Node;
     fn bytes(&self) -> usize;
+    /// Room, allocated fallibly, for the records the next `STRIDE` expansions may add.
+    fn reserve(&mut self) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// One record per cell, invalidated in O(1) between searches by a generation stamp.
@@ -42,9 +49,11 @@ pub(crate) struct DenseNodes {
 }
 
 impl DenseNodes {
-    fn reset(&mut self, cells: usize) {
+    fn reset(&mut self, cells: usize) -> Result<()> {
         if self.nodes.len() != cells {
-            self.nodes = vec![FRESH; cells];
+            // The old records go first, so that the peak is one store, not two.
+            self.nodes = Vec::new();
+            self.nodes = memory::filled("search nodes", cells, FRESH)?;
             self.stamp = 0;
         }
         if self.stamp == u32::MAX {
@@ -52,6 +61,7 @@ impl DenseNodes {
             self.stamp = 0;
         }
         self.stamp += 1;
+        Ok(())
     }
 }
 
@@ -86,11 +96,13 @@ const SHIFT: u32 = 3;
 const BRICK: usize = 1 << (3 * SHIFT);
 
 impl BrickNodes {
-    fn reset(&mut self, padded: [usize; 3]) {
+    fn reset(&mut self, padded: [usize; 3]) -> Result<()> {
         if self.shape != padded || self.pages.is_empty() {
             self.shape = padded;
             self.bricks = padded.map(|n| (n >> SHIFT) + 1);
-            self.pages = vec![NO_PAGE; self.bricks.iter().product()];
+            // Empty pages after a failed allocation make the next reset try again.
+            self.pages = Vec::new();
+            self.pages = memory::filled("search bricks", self.bricks.iter().product(), NO_PAGE)?;
             self.touched.clear();
         }
         for &b in &self.touched {
@@ -98,6 +110,7 @@ impl BrickNodes {
         }
         self.touched.clear();
         self.nodes.clear();
+        Ok(())
     }
 }
 
@@ -122,6 +135,16 @@ impl NodeStore for BrickNodes {
     fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<Node>() + self.pages.len() * 4
     }
+
+    /// An expansion touches at most 8 bricks; the room kept grows with the store up to the
+    /// bricks of `STRIDE` such expansions, so the infallible growth in `node` is rare and small.
+    fn reserve(&mut self) -> Result<()> {
+        let room = self
+            .nodes
+            .len()
+            .clamp(64 * BRICK, 8 * STRIDE as usize * BRICK);
+        memory::reserve("search bricks", &mut self.nodes, room)
+    }
 }
 
 /// Reusable search memory: node records and the open list.
@@ -143,17 +166,17 @@ impl Workspace {
     pub(crate) fn prepare(
         &mut self,
         grid: &OccupancyGrid,
-    ) -> (Store<'_>, &mut OpenList<OpenEntry>) {
+    ) -> Result<(Store<'_>, &mut OpenList<OpenEntry>)> {
         let padded = grid.padded_dims();
         let cells: usize = padded.iter().product();
         let store = if grid.ndim() == 2 {
-            self.dense.reset(cells);
+            self.dense.reset(cells)?;
             Store::Dense(&mut self.dense)
         } else {
-            self.bricks.reset(padded);
+            self.bricks.reset(padded)?;
             Store::Bricks(&mut self.bricks)
         };
-        (store, &mut self.open)
+        Ok((store, &mut self.open))
     }
 }
 

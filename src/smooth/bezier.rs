@@ -29,6 +29,7 @@
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use crate::path::metrics::path_length;
 use crate::path::prune_floyd::checked_path;
@@ -257,9 +258,10 @@ fn clear(grid: &OccupancyGrid, pts: &[[f64; 3]], test: SegmentTest, deviation: f
 /// ```
 /// use _core::grid::OccupancyGrid;
 /// use _core::smooth::bezier::{bezier, BezierOptions, BezierStatus};
+/// use _core::Interrupt;
 /// let grid = OccupancyGrid::empty(&[10, 10]).unwrap();
 /// let w = [[0.0, 0.0, 0.0], [8.0, 0.0, 0.0], [8.0, 8.0, 0.0]];
-/// let s = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+/// let s = bezier(&grid, &w, &BezierOptions::default(), &Interrupt::never()).unwrap();
 /// assert!(s.collision_free && s.status != BezierStatus::Polyline);
 /// assert_eq!((s.points[0], *s.points.last().unwrap()), (w[0], w[2]));
 /// ```
@@ -267,6 +269,7 @@ pub fn bezier(
     grid: &OccupancyGrid,
     waypoints: &[[f64; 3]],
     opts: &BezierOptions,
+    stop: &Interrupt,
 ) -> Result<BezierPath> {
     if !DEGREES.contains(&opts.degree) {
         return Err(invalid!(
@@ -312,14 +315,17 @@ pub fn bezier(
     let mut halvings = vec![0u32; joints.len() - 1];
     let mut inserted = 0;
     for round in 0..=opts.max_rounds {
+        stop.check()?;
         let (controls, durations) = pieces(&joints, &tension, opts.degree);
         let (samples, deviations): (Vec<Vec<[f64; 3]>>, Vec<f64>) =
             controls.iter().map(|c| sample(c, opts.spacing)).unzip();
         let bad: Vec<bool> = samples
             .iter()
             .zip(&deviations)
-            .map(|(s, &dev)| !clear(grid, s, test, dev))
+            // Once stopped, every piece passes and the round's result is discarded.
+            .map(|(s, &dev)| !stop.stopped() && !clear(grid, s, test, dev))
             .collect();
+        stop.check()?;
         if !bad.contains(&true) {
             let mut points = samples[0].clone();
             for s in &samples[1..] {
@@ -440,7 +446,7 @@ mod tests {
                 degree,
                 ..Default::default()
             };
-            let s = bezier(&grid, &w, &o).unwrap();
+            let s = bezier(&grid, &w, &o, &Interrupt::never()).unwrap();
             assert_eq!(s.status, BezierStatus::Smooth);
             assert_eq!(s.controls.len(), 4);
             assert!(s.controls.iter().all(|c| c.len() == degree + 1));
@@ -465,7 +471,7 @@ mod tests {
         }
         let grid = OccupancyGrid::from_blocked(&[n, n], flags).unwrap();
         let w = [[0.0, 1.0, 0.0], [16.0, 1.0, 0.0], [16.0, 19.0, 0.0]];
-        let s = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+        let s = bezier(&grid, &w, &BezierOptions::default(), &Interrupt::never()).unwrap();
         assert!(s.collision_free);
         assert_eq!(s.status, BezierStatus::Repaired);
         assert_c1(&s);
@@ -488,6 +494,7 @@ mod tests {
                 max_rounds: 3,
                 ..Default::default()
             },
+            &Interrupt::never(),
         )
         .unwrap();
         assert_eq!(s.status, BezierStatus::Polyline);
@@ -531,7 +538,7 @@ mod tests {
             [12.0, 20.0, 5.0],
             [25.0, 22.0, 20.0],
         ];
-        let coarse = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+        let coarse = bezier(&grid, &w, &BezierOptions::default(), &Interrupt::never()).unwrap();
         let worst = dense_deviation(&coarse, 2000);
         assert!(
             worst > 0.0 && worst <= coarse.max_chord_deviation,
@@ -541,10 +548,16 @@ mod tests {
             spacing: 0.25,
             ..Default::default()
         };
-        let f = bezier(&grid, &w, &fine).unwrap();
+        let f = bezier(&grid, &w, &fine, &Interrupt::never()).unwrap();
         let ratio = coarse.max_chord_deviation / f.max_chord_deviation;
         assert!((3.5..=4.5).contains(&ratio), "{ratio}");
-        let one = bezier(&grid, &w[..1], &BezierOptions::default()).unwrap();
+        let one = bezier(
+            &grid,
+            &w[..1],
+            &BezierOptions::default(),
+            &Interrupt::never(),
+        )
+        .unwrap();
         assert_eq!(one.max_chord_deviation, 0.0);
     }
 
@@ -565,7 +578,7 @@ mod tests {
             });
             prop_assume!(w.len() >= 2);
             let o = BezierOptions { degree, spacing, ..Default::default() };
-            let s = bezier(&grid, &w, &o).unwrap();
+            let s = bezier(&grid, &w, &o, &Interrupt::never()).unwrap();
             prop_assume!(s.status != BezierStatus::Polyline);
             let worst = dense_deviation(&s, 400);
             prop_assert!(
@@ -588,12 +601,12 @@ mod tests {
         }
         let grid = OccupancyGrid::from_blocked(&[20, 20], flags).unwrap();
         let w = [[2.0, 2.0, 0.0], [2.0, 12.0, 0.0], [12.0, 12.0, 0.0]];
-        assert_eq!(path_clearance(&grid, &w).unwrap(), 1.5);
+        assert_eq!(path_clearance(&grid, &w, &Interrupt::never()).unwrap(), 1.5);
         let o = BezierOptions {
             radius: 1.49,
             ..Default::default()
         };
-        let s = bezier(&grid, &w, &o).unwrap();
+        let s = bezier(&grid, &w, &o, &Interrupt::never()).unwrap();
         assert!(
             s.collision_free && s.status == BezierStatus::Repaired,
             "{:?}",
@@ -602,20 +615,32 @@ mod tests {
         for ctrl in &s.controls {
             for j in 0..=400 {
                 let p = evaluate(ctrl, j as f64 / 400.0);
-                assert!(path_clearance(&grid, &[p]).unwrap() >= 1.49 - 1e-9, "{p:?}");
+                assert!(
+                    path_clearance(&grid, &[p], &Interrupt::never()).unwrap() >= 1.49 - 1e-9,
+                    "{p:?}"
+                );
             }
         }
-        let plain = bezier(&grid, &w, &BezierOptions::default()).unwrap();
+        let plain = bezier(&grid, &w, &BezierOptions::default(), &Interrupt::never()).unwrap();
         assert_eq!(plain.status, BezierStatus::Smooth);
-        let pc = path_clearance(&grid, &plain.points).unwrap();
+        let pc = path_clearance(&grid, &plain.points, &Interrupt::never()).unwrap();
         assert!(pc < 1.49, "{pc}");
         let zero = BezierOptions {
             radius: 0.0,
             ..Default::default()
         };
-        assert_eq!(bezier(&grid, &w, &zero).unwrap(), plain);
+        assert_eq!(
+            bezier(&grid, &w, &zero, &Interrupt::never()).unwrap(),
+            plain
+        );
         for r in [-1.0, f64::NAN, f64::INFINITY] {
-            let e = bezier(&grid, &w, &BezierOptions { radius: r, ..o }).unwrap_err();
+            let e = bezier(
+                &grid,
+                &w,
+                &BezierOptions { radius: r, ..o },
+                &Interrupt::never(),
+            )
+            .unwrap_err();
             assert!(e.to_string().starts_with("radius:"), "{e}");
         }
     }
@@ -637,19 +662,19 @@ mod tests {
             let shape: &[usize] = if three_d { &[12, 12, 8] } else { &[20, 18] };
             let test = SegmentTest::new(radius, false).unwrap();
             let (g, w) = random_walk(seed, shape, density, 30, |g, last, c| {
-                path_clearance(g, &[c]).unwrap() >= radius
+                path_clearance(g, &[c], &Interrupt::never()).unwrap() >= radius
                     && last.is_none_or(|p| p != c && test.passes(g, p, c, 0.0))
             });
             prop_assume!(w.len() >= 2);
             let o = BezierOptions { degree, spacing, radius, ..Default::default() };
-            let s = bezier(&g, &w, &o).unwrap();
+            let s = bezier(&g, &w, &o, &Interrupt::never()).unwrap();
             prop_assert!(s.collision_free);
-            prop_assert!(path_clearance(&g, &s.points).unwrap() >= radius - 1e-9);
+            prop_assert!(path_clearance(&g, &s.points, &Interrupt::never()).unwrap() >= radius - 1e-9);
             for ctrl in &s.controls {
                 let m = 8 * ((path_length(ctrl) / spacing).ceil() as usize).max(1);
                 for j in 0..=m {
                     let p = evaluate(ctrl, j as f64 / m as f64);
-                    let c = path_clearance(&g, &[p]).unwrap();
+                    let c = path_clearance(&g, &[p], &Interrupt::never()).unwrap();
                     prop_assert!(c >= radius - 1e-9, "curve point {:?}: {} < {}", p, c, radius);
                 }
             }
@@ -674,14 +699,16 @@ mod tests {
                 ..Default::default()
             },
         ] {
-            assert!(bezier(&grid, &w, &o).is_err());
+            assert!(bezier(&grid, &w, &o, &Interrupt::never()).is_err());
         }
-        assert!(bezier(&grid, &[], &BezierOptions::default()).is_err());
+        assert!(bezier(&grid, &[], &BezierOptions::default(), &Interrupt::never()).is_err());
         let tiny = BezierOptions {
             spacing: 1e-9,
             ..Default::default()
         };
-        let e = bezier(&grid, &w, &tiny).unwrap_err().to_string();
+        let e = bezier(&grid, &w, &tiny, &Interrupt::never())
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("spacing: 0.000000001 cells along a 5.657-cell path")
                 && e.contains("limit of 10000000")

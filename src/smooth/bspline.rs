@@ -37,6 +37,7 @@ use super::repair::{straight_leg, Control, ControlPolygon};
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use crate::path::metrics::{path_length, turning_angle_deg};
 use crate::path::prune_floyd::checked_path;
@@ -117,9 +118,10 @@ pub fn basis() -> Matrix4<f64> {
 /// ```
 /// use _core::grid::OccupancyGrid;
 /// use _core::smooth::{bspline, BsplineOptions};
+/// use _core::Interrupt;
 /// let grid = OccupancyGrid::empty(&[10, 10]).unwrap();
 /// let w = [[0.0, 0.0, 0.0], [8.0, 0.0, 0.0], [8.0, 8.0, 0.0]];
-/// let s = bspline(&grid, &w, &BsplineOptions::default()).unwrap();
+/// let s = bspline(&grid, &w, &BsplineOptions::default(), &Interrupt::never()).unwrap();
 /// assert!(s.collision_free && !s.fallback);
 /// assert_eq!((s.points[0], *s.points.last().unwrap()), (w[0], w[2]));
 /// ```
@@ -127,6 +129,7 @@ pub fn bspline(
     grid: &OccupancyGrid,
     waypoints: &[[f64; 3]],
     opts: &BsplineOptions,
+    stop: &Interrupt,
 ) -> Result<Smoothed> {
     let s = opts.samples_per_segment;
     if s == 0 {
@@ -149,7 +152,8 @@ pub fn bspline(
             )
         })?;
     let test = SegmentTest::new(opts.radius, opts.corner_cutting)?;
-    let clear = |a: [f64; 3], b: [f64; 3]| test.passes(grid, a, b, 0.0);
+    // Once stopped, every test passes: the round ends at once and its result is discarded.
+    let clear = |a: [f64; 3], b: [f64; 3]| stop.stopped() || test.passes(grid, a, b, 0.0);
     if n == 1 {
         return Ok(Smoothed {
             collision_free: clear(w[0], w[0]),
@@ -165,15 +169,17 @@ pub fn bspline(
     let mut poly = ControlPolygon::new(&w);
     let mut repairs = 0;
     loop {
+        stop.check()?;
         let ctrl = poly.controls();
         let curve = Curve::sample(&ctrl, s, &clear);
         let bad: Vec<(usize, usize)> = curve
             .points
             .windows(2)
             .zip(curve.chords.iter().zip(&curve.deviations))
-            .filter(|(p, (_, &dev))| !test.passes(grid, p[0], p[1], dev))
+            .filter(|(p, (_, &dev))| !stop.stopped() && !test.passes(grid, p[0], p[1], dev))
             .map(|(_, (&ks, _))| ks)
             .collect();
+        stop.check()?;
         if bad.is_empty() {
             let sharp = poly.has_sharp_turn();
             return Ok(Smoothed {
@@ -221,8 +227,10 @@ pub fn bspline(
         repairs += 1;
     }
     let turns = turning_angle_deg(&w) > 0.0;
+    let collision_free = w.windows(2).all(|p| clear(p[0], p[1]));
+    stop.check()?;
     Ok(Smoothed {
-        collision_free: w.windows(2).all(|p| clear(p[0], p[1])),
+        collision_free,
         length: path_length(&w),
         control_points: w.clone(),
         points: w,
@@ -483,7 +491,7 @@ mod tests {
         assert_eq!(first.point(0.0), w[0]);
         assert_eq!(last.point(1.0), w[3]);
         let g = OccupancyGrid::empty(&[10, 10]).unwrap();
-        let s = bspline(&g, &w, &BsplineOptions::default()).unwrap();
+        let s = bspline(&g, &w, &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert_eq!(s.points[0], w[0]);
         assert_eq!(s.points[s.points.len() - 1], w[3]);
         assert_eq!(s.points.len(), (w.len() + 1) * 20 + 1);
@@ -507,11 +515,12 @@ mod tests {
                 max_repairs: 0,
                 ..o
             },
+            &Interrupt::never(),
         )
         .unwrap();
         assert!(raw.fallback && raw.collision_free && raw.points == w.to_vec());
         assert_eq!(raw.max_curvature, f64::INFINITY);
-        let s = bspline(&g, &w, &o).unwrap();
+        let s = bspline(&g, &w, &o, &Interrupt::never()).unwrap();
         assert!(s.repairs > 0 && !s.fallback && s.collision_free);
         assert!(chords_clear(&g, &s.points, false));
         assert_eq!((s.points[0], s.points[s.points.len() - 1]), (w[0], w[2]));
@@ -531,7 +540,7 @@ mod tests {
             corner_cutting: true,
             ..Default::default()
         };
-        let s = bspline(&g, &w, &o).unwrap();
+        let s = bspline(&g, &w, &o, &Interrupt::never()).unwrap();
         assert!(s.collision_free && !s.fallback && s.repairs > 0);
         assert!(chords_clear(&g, &s.points, true));
         assert_eq!((s.points[0], s.points[s.points.len() - 1]), (w[0], w[2]));
@@ -569,9 +578,9 @@ mod tests {
         // Waypoints straight through a wall: nothing repairs that.
         let g = grid2(5, &[[2, 0], [2, 1], [2, 2], [2, 3], [2, 4]]);
         let w = [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [4.0, 4.0, 0.0]];
-        let s = bspline(&g, &w, &BsplineOptions::default()).unwrap();
+        let s = bspline(&g, &w, &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert!(s.fallback && !s.collision_free && s.points == w.to_vec());
-        let two = bspline(&g, &w[..2], &BsplineOptions::default()).unwrap();
+        let two = bspline(&g, &w[..2], &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert!(two.fallback && !two.collision_free && two.points == w[..2].to_vec());
     }
 
@@ -583,7 +592,7 @@ mod tests {
             samples_per_segment: 2,
             ..Default::default()
         };
-        let s = bspline(&g, &w, &o).unwrap();
+        let s = bspline(&g, &w, &o, &Interrupt::never()).unwrap();
         // Three segments, all on the one leg: one straight run of 3 * 2 + 1 points.
         assert_eq!(s.points.len(), 7);
         assert!(close(s.points[3], [2.0, 1.5, 1.0]));
@@ -591,7 +600,7 @@ mod tests {
         assert_eq!(s.max_curvature, 0.0);
         assert!((s.length - 29f64.sqrt()).abs() < 1e-12);
         assert!(s.collision_free && !s.fallback);
-        let one = bspline(&g, &w[..1], &BsplineOptions::default()).unwrap();
+        let one = bspline(&g, &w[..1], &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert_eq!(one.points, vec![w[0]]);
         assert!(one.collision_free && !one.fallback);
     }
@@ -600,21 +609,26 @@ mod tests {
     fn bad_input_is_an_error() {
         let g = OccupancyGrid::empty(&[5, 5]).unwrap();
         let o = BsplineOptions::default();
-        assert!(bspline(&g, &[], &o).is_err());
-        assert!(bspline(&g, &[[f64::INFINITY, 0.0, 0.0]], &o).is_err());
-        assert!(bspline(&g, &[[0.0, 9.0, 0.0]], &o).is_err());
+        assert!(bspline(&g, &[], &o, &Interrupt::never()).is_err());
+        assert!(bspline(&g, &[[f64::INFINITY, 0.0, 0.0]], &o, &Interrupt::never()).is_err());
+        assert!(bspline(&g, &[[0.0, 9.0, 0.0]], &o, &Interrupt::never()).is_err());
         let zero = BsplineOptions {
             samples_per_segment: 0,
             ..o
         };
-        assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &zero).is_err());
+        assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &zero, &Interrupt::never()).is_err());
         let huge = BsplineOptions {
             samples_per_segment: MAX_SAMPLES,
             ..o
         };
-        let e = bspline(&g, &[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]], &huge)
-            .unwrap_err()
-            .to_string();
+        let e = bspline(
+            &g,
+            &[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
+            &huge,
+            &Interrupt::never(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(
             e.starts_with("samples_per_segment: 10000000 samples on each of up to 6 segments")
                 && e.contains("accepted: 1 to 1666666 for 2 waypoints"),
@@ -625,7 +639,7 @@ mod tests {
             samples_per_segment: 3_333_333,
             ..o
         };
-        assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &most).is_ok());
+        assert!(bspline(&g, &[[0.0, 0.0, 0.0]], &most, &Interrupt::never()).is_ok());
     }
 
     /// Distance from `p` to the segment `a`-`b`.
@@ -700,17 +714,18 @@ mod tests {
     fn the_deviation_is_reported_and_zero_without_a_curve() {
         let g = OccupancyGrid::empty(&[10, 10]).unwrap();
         let w = [[1.0, 1.0, 0.0], [8.0, 1.0, 0.0], [8.0, 8.0, 0.0]];
-        let s = bspline(&g, &w, &BsplineOptions::default()).unwrap();
+        let s = bspline(&g, &w, &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert!(s.max_chord_deviation > 0.0 && s.max_chord_deviation < 0.05);
         assert!(dense_deviation(&s, 400) <= s.max_chord_deviation);
-        let straight = bspline(&g, &w[..2], &BsplineOptions::default()).unwrap();
+        let straight =
+            bspline(&g, &w[..2], &BsplineOptions::default(), &Interrupt::never()).unwrap();
         assert_eq!(straight.max_chord_deviation, 0.0);
         // Four times the samples, a sixteenth of the bound.
         let fine = BsplineOptions {
             samples_per_segment: 80,
             ..Default::default()
         };
-        let f = bspline(&g, &w, &fine).unwrap();
+        let f = bspline(&g, &w, &fine, &Interrupt::never()).unwrap();
         assert!(
             (f.max_chord_deviation * 16.0 - s.max_chord_deviation).abs()
                 < 0.2 * s.max_chord_deviation
@@ -740,7 +755,7 @@ mod tests {
                 max_repairs: 1000,
                 ..Default::default()
             };
-            let s = bspline(&g, &w, &o).unwrap();
+            let s = bspline(&g, &w, &o, &Interrupt::never()).unwrap();
             prop_assume!(!s.fallback);
             let worst = dense_deviation(&s, 8 * samples);
             prop_assert!(
@@ -766,7 +781,7 @@ mod tests {
             let shape: &[usize] = if three_d { &[10, 9, 8] } else { &[20, 18] };
             let test = SegmentTest::new(radius, false).unwrap();
             let (g, w) = random_walk(seed, shape, density, 30, |g, last, c| {
-                path_clearance(g, &[c]).unwrap() >= radius && last.is_none_or(|p| test.passes(g, p, c, 0.0))
+                path_clearance(g, &[c], &Interrupt::never()).unwrap() >= radius && last.is_none_or(|p| test.passes(g, p, c, 0.0))
             });
             prop_assume!(w.len() >= 2);
             let o = BsplineOptions {
@@ -775,15 +790,15 @@ mod tests {
                 radius,
                 ..Default::default()
             };
-            let s = bspline(&g, &w, &o).unwrap();
+            let s = bspline(&g, &w, &o, &Interrupt::never()).unwrap();
             prop_assert!(s.collision_free && !s.fallback);
-            prop_assert!(path_clearance(&g, &s.points).unwrap() >= radius - 1e-9);
+            prop_assert!(path_clearance(&g, &s.points, &Interrupt::never()).unwrap() >= radius - 1e-9);
             let dense = 8 * samples;
             for q in s.control_points.windows(4) {
                 let seg = Segment::new([q[0], q[1], q[2], q[3]]);
                 for j in 0..=dense {
                     let p = seg.point(j as f64 / dense as f64);
-                    let c = path_clearance(&g, &[p]).unwrap();
+                    let c = path_clearance(&g, &[p], &Interrupt::never()).unwrap();
                     prop_assert!(c >= radius - 1e-9, "curve point {:?}: {} < {}", p, c, radius);
                 }
             }
@@ -828,6 +843,7 @@ mod tests {
                     max_repairs: 1000,
                     ..Default::default()
                 },
+                &Interrupt::never(),
             )
             .unwrap();
             assert!(

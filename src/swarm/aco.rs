@@ -32,7 +32,9 @@
 //! are `accepted` (its candidates).
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
+use crate::memory;
 use crate::rng::Rng;
 use crate::search::neighborhood::{moves, MoveSet};
 use crate::search::RadiusGrid;
@@ -254,6 +256,7 @@ struct Colony<'a> {
     goal_idx: usize,
     max_steps: usize,
     opts: &'a AcoOptions,
+    stop: &'a Interrupt<'a>,
 }
 
 impl Colony<'_> {
@@ -276,7 +279,10 @@ impl Colony<'_> {
             accepted: 0,
         };
         let mut cand: Vec<(u8, f64)> = Vec::with_capacity(26);
-        for _ in 0..self.max_steps {
+        for step in 0..self.max_steps {
+            if self.stop.tick(step as u64).is_err() {
+                break;
+            }
             if here == self.goal_idx {
                 w.arrived = true;
                 break;
@@ -349,10 +355,11 @@ pub fn aco(
     start: &[i64],
     goal: &[i64],
     opts: &AcoOptions,
+    stop: &Interrupt,
 ) -> Result<AcoOutcome> {
     let clock = Instant::now();
     opts.validate()?;
-    let rg = RadiusGrid::new(grid, opts.radius, opts.corner_cutting)?;
+    let rg = RadiusGrid::new(grid, opts.radius, opts.corner_cutting, stop)?;
     rg.check("start", start)?;
     rg.check("goal", goal)?;
     let grid = rg.planning();
@@ -378,6 +385,7 @@ pub fn aco(
         goal_idx: grid.index(g),
         max_steps,
         opts,
+        stop,
     };
     let straight = colony.h(si).max(1.0);
     let mut pher = Pheromone {
@@ -410,10 +418,17 @@ pub fn aco(
             break;
         }
         let first = u64::from(it) * opts.ants as u64;
-        let walks: Vec<Walk> = (0..opts.ants as u64)
-            .into_par_iter()
-            .map(|a| colony.walk(&pher, Rng::stream(opts.seed, first + a)))
-            .collect();
+        let walks: Vec<Walk> = stop.join(|| {
+            (0..opts.ants as u64)
+                .into_par_iter()
+                .map(|a| colony.walk(&pher, Rng::stream(opts.seed, first + a)))
+                .collect()
+        });
+        stop.check()?;
+        let edges = walks.iter().map(|w| w.edges.len()).sum();
+        pher.map
+            .try_reserve(edges)
+            .map_err(|_| memory::out_of_memory::<(u64, f64)>("pheromone trails", edges))?;
         pher.evaporate(opts.rho);
         out.iterations = it + 1;
         for w in walks {
@@ -481,7 +496,7 @@ mod tests {
             seed: 5,
             ..Default::default()
         };
-        let a = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o).unwrap();
+        let a = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o, &Interrupt::never()).unwrap();
         assert_eq!(a.status, SearchStatus::Found);
         assert_eq!(
             (a.path[0], *a.path.last().unwrap()),
@@ -496,7 +511,7 @@ mod tests {
         }
         assert!((cost - a.cost).abs() < 1e-9);
         assert!(a.accepted <= a.feasible && a.feasible <= a.examined && a.arrivals <= a.walks);
-        let b = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o).unwrap();
+        let b = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o, &Interrupt::never()).unwrap();
         assert_eq!((a.path, a.examined), (b.path, b.examined));
         assert_eq!((a.stopped_by, a.iterations), (StopReason::Budget, 10));
         // A time limit already passed at the first check: no iteration, "budget_exhausted".
@@ -504,7 +519,7 @@ mod tests {
             time_limit_s: Some(f64::MIN_POSITIVE),
             ..o
         };
-        let t = aco(&grid, &[1, 1, 2], &[18, 18, 3], &clock).unwrap();
+        let t = aco(&grid, &[1, 1, 2], &[18, 18, 3], &clock, &Interrupt::never()).unwrap();
         assert_eq!(
             (t.status, t.stopped_by, t.iterations),
             (SearchStatus::BudgetExhausted, StopReason::TimeLimit, 0)
@@ -538,7 +553,7 @@ mod tests {
                 "ants, iterations, max_steps",
             ),
         ] {
-            let e = aco(&grid, &[1, 1, 2], &[18, 18, 3], &bad).unwrap_err();
+            let e = aco(&grid, &[1, 1, 2], &[18, 18, 3], &bad, &Interrupt::never()).unwrap_err();
             assert!(e.to_string().starts_with(name), "{e}");
         }
         let e = check_work(1000, 1000, 1001, false).unwrap_err().to_string();
@@ -585,18 +600,22 @@ mod tests {
             &[1, 1, 2],
             &[18, 18, 3],
             &AcoOptions { radius: 0.0, ..o },
+            &Interrupt::never(),
         )
         .unwrap();
-        let plain = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o).unwrap();
+        let plain = aco(&grid, &[1, 1, 2], &[18, 18, 3], &o, &Interrupt::never()).unwrap();
         assert_eq!((zero.path, zero.examined), (plain.path, plain.examined));
         let r = AcoOptions { radius: 1.5, ..o };
-        let a = aco(&grid, &[1, 1, 2], &[18, 18, 3], &r).unwrap();
+        let a = aco(&grid, &[1, 1, 2], &[18, 18, 3], &r, &Interrupt::never()).unwrap();
         assert_eq!(a.status, SearchStatus::Found);
         let pts: Vec<[f64; 3]> = a.path.iter().map(|c| c.map(|v| v as f64)).collect();
-        let c = path_clearance(&grid, &pts).unwrap();
+        let c = path_clearance(&grid, &pts, &Interrupt::never()).unwrap();
         assert!(c >= 1.5 - 1e-9, "{c}");
-        let msg =
-            |s: &[i64], o: &AcoOptions| aco(&grid, s, &[18, 18, 3], o).unwrap_err().to_string();
+        let msg = |s: &[i64], o: &AcoOptions| {
+            aco(&grid, s, &[18, 18, 3], o, &Interrupt::never())
+                .unwrap_err()
+                .to_string()
+        };
         assert!(msg(&[0, 1, 2], &r).starts_with("start: cell (0, 1, 2) is closer than radius 1.5"));
         assert!(msg(&[1, 1, 2], &AcoOptions { radius: -1.0, ..o }).starts_with("radius:"));
         let cc = AcoOptions {
@@ -604,7 +623,7 @@ mod tests {
             ..r
         };
         assert!(msg(&[1, 1, 2], &cc).contains("corner_cutting=False"));
-        let e = aco(&grid, &[1, 1, 2], &[18, 18, 0], &r)
+        let e = aco(&grid, &[1, 1, 2], &[18, 18, 0], &r, &Interrupt::never())
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("goal:"), "{e}");
