@@ -198,3 +198,27 @@ def test_astar_releases_the_interpreter():
     counts, r = progress_during(lambda: uavplan.astar(g, (0, 699), (699, 699), heuristic="zero"))
     assert r.found and r.expanded > 100_000
     assert counts["during"] > 0, counts
+
+
+@pytest.mark.parametrize("call", ["prune_floyd", "aco", "inflate"])
+def test_interruptible_calls_release_the_interpreter(call):
+    """Calls that poll for Ctrl-C take the interpreter back only for a moment per poll."""
+    rng = np.random.default_rng(7)
+    if call == "prune_floyd":
+        grid = rng.random((300, 300)) < 0.02
+        steps = np.array([(1, 0), (-1, 0), (0, 1), (0, -1)])[rng.integers(0, 4, 20000)]
+        path = np.clip(150 + np.cumsum(steps, axis=0), 0, 299).astype(float)
+        counts, out = progress_during(lambda: uavplan.postprocess.prune_floyd(grid, path, radius=1.0))
+        assert len(out) >= 2
+    elif call == "aco":
+        grid = np.zeros((60, 60, 20), dtype=bool)
+        grid[30, :55, :] = True
+        counts, out = progress_during(
+            lambda: uavplan.methods.aco(grid, (5, 5, 5), (55, 5, 5), ants=32, iterations=40, seed=1)
+        )
+        assert out.iterations == 40
+    else:
+        g = uavplan.OccupancyGrid(np.zeros((200, 200, 200), dtype=bool))
+        counts, out = progress_during(lambda: g.inflate(2.0))
+        assert out.shape == (200, 200, 200)
+    assert counts["during"] > 0, counts
