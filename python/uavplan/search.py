@@ -43,7 +43,9 @@ def astar(
     path is a shortest one; "manhattan" overestimates diagonal moves (it is not admissible with
     8/26 neighbours), so its path can be longer than the shortest. ``max_expansions`` bounds the work; reaching
     it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``. The
-    interpreter is released during the search.
+    interpreter is released during the search, and Ctrl-C interrupts it (``KeyboardInterrupt``;
+    the grid and its kept search memory stay usable); search memory that cannot be allocated
+    raises ``MemoryError``.
 
     ``radius`` (cells) is a guarantee on the continuous path: every segment of the returned
     polyline keeps Euclidean distance >= ``radius`` from every blocked cell's square (cube) and
@@ -82,7 +84,8 @@ def astar_many(
     unknown: Optional[str] = None,
 ) -> list[PlanResult]:
     """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
-    interpreter released. Options as for :func:`astar`."""
+    interpreter released; Ctrl-C stops them all (``KeyboardInterrupt``, no partial results).
+    Options as for :func:`astar`."""
     _check_weight(weight)
     raws = _core.search_many(
         occupancy(grid, None, "astar_many", threshold, unknown),
