@@ -44,7 +44,9 @@ def astar(
     8/26 neighbours), so its path can be longer than the shortest. ``max_expansions`` bounds the work; reaching
     it gives status ``"budget_exhausted"``. An unreachable goal gives status ``"no_path"``;
     :attr:`PlanResult.message` says why (with a ``radius``: whether the radius blocked it, found
-    by one more search at radius 0). The interpreter is released during the search.
+    by one more search at radius 0). The interpreter is released during the search, and Ctrl-C
+    interrupts it (``KeyboardInterrupt``; the grid and its kept search memory stay usable);
+    search memory that cannot be allocated raises ``MemoryError``.
     :attr:`PlanResult.min_clearance` is the path's exact clearance from the true obstacles.
 
     ``radius`` (cells) is a guarantee on the continuous path: every segment of the returned
@@ -78,7 +80,8 @@ def astar_many(
     unknown: Optional[str] = None,
 ) -> list[PlanResult]:
     """Many queries ``starts[i] -> goals[i]`` on one grid, in parallel on all cores with the
-    interpreter released. Options as for :func:`astar`."""
+    interpreter released; Ctrl-C stops them all (``KeyboardInterrupt``, no partial results).
+    Options as for :func:`astar`."""
     _check_weight(weight)
     grid = occupancy(grid, None, "astar_many", threshold, unknown)
     options = dict(heuristic=heuristic, weight=weight, corner_cutting=corner_cutting, max_expansions=max_expansions)
