@@ -1,5 +1,6 @@
 //! Occupancy storage and the questions a grid answers: is this cell free, is this segment free,
 //! how far is the nearest obstacle, how many obstacles lie in a rectangle.
+pub mod bit_rows;
 pub mod clearance;
 pub mod distance;
 pub mod heights;

@@ -19,6 +19,7 @@ pub struct OccupancyGrid {
     blocked: usize,
     counts: OnceLock<ObstacleCounts>,
     move_bits: [OnceLock<Vec<u8>>; 2],
+    pub(super) bit_tables: OnceLock<super::bit_rows::BitTables>,
 }
 
 impl OccupancyGrid {
@@ -78,6 +79,7 @@ impl OccupancyGrid {
             blocked: 0,
             counts: OnceLock::new(),
             move_bits: Default::default(),
+            bit_tables: OnceLock::new(),
         };
         for x in 0..dims[0] {
             for y in 0..dims[1] {

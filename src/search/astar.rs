@@ -71,12 +71,12 @@ pub struct SearchOutcome {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct OpenEntry {
     f_bits: u64,
-    idx: u32,
+    pub(crate) idx: u32,
 }
 
 impl OpenEntry {
     #[inline]
-    fn new(f: f64, idx: usize) -> Self {
+    pub(crate) fn new(f: f64, idx: usize) -> Self {
         Self {
             f_bits: f.to_bits(),
             idx: idx as u32,

@@ -2,17 +2,21 @@
 //! and the status vocabulary every planner reports in.
 mod astar;
 pub mod heuristic;
+mod jps;
 pub mod neighborhood;
 mod open_list;
 pub mod radius;
+mod shortest_path;
 mod status;
 pub mod weighting;
 mod workspace;
 
 pub use astar::{astar, SearchOptions, SearchOutcome};
 pub use heuristic::Heuristic;
+pub use jps::{jps, JumpOptions, JumpOutcome};
 pub use neighborhood::Neighborhood;
 pub use radius::RadiusGrid;
+pub use shortest_path::{shortest_path, Algorithm, PathOptions, ShortestPath};
 pub use status::{check_time_limit, SearchStatus, StopReason};
 pub use weighting::Weighting;
 pub use workspace::{Workspace, WorkspacePool};

@@ -1,0 +1,119 @@
+//! Bit tables of a 2D grid for block-based jump-point search (Harabor & Grastien, ICAPS 2014,
+//! "Improving Jump Point Search"): one bit per cell (1 = free) along x for each y, and the
+//! 90-degree-rotated copy along y for each x, so that a vertical jump is the same 64-cell scan as
+//! a horizontal one. Two bits per cell in all, built once per grid and kept with it.
+use super::OccupancyGrid;
+
+/// Lines of free-cell bits in padded coordinates (the blocked border included), each with a zero
+/// guard word before and after it, so that a 64-cell window read from 64 cells before a line's
+/// start up to its end needs no bounds cases.
+#[derive(Debug, Clone)]
+pub struct BitLines {
+    words: usize,
+    data: Vec<u64>,
+}
+
+impl BitLines {
+    fn new(lines: usize, len: usize) -> Self {
+        let words = len.div_ceil(64) + 2;
+        Self {
+            words,
+            data: vec![0; lines * words],
+        }
+    }
+
+    #[inline]
+    fn set_free(&mut self, line: usize, pos: usize) {
+        let b = pos + 64;
+        self.data[line * self.words + b / 64] |= 1 << (b % 64);
+    }
+
+    /// Bits of cells `base..base + 64` of `line` (bit i = cell base + i; 0 = blocked), for
+    /// `-64 <= base < len`.
+    #[inline]
+    pub fn window(&self, line: usize, base: isize) -> u64 {
+        let b = (base + 64) as usize;
+        let (w, s) = (line * self.words + b / 64, b % 64);
+        (self.data[w] >> s) | ((self.data[w + 1] << 1) << (63 - s))
+    }
+
+    /// Bits of cells `top, top - 1, .., top - 63` of `line` (bit i = cell top - i), for
+    /// `0 <= top`.
+    #[inline]
+    pub fn window_back(&self, line: usize, top: isize) -> u64 {
+        self.window(line, top - 63).reverse_bits()
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.data.len() * 8
+    }
+}
+
+/// The two bit tables of a 2D grid: `rows` (line = padded y, position = padded x) and its
+/// transpose `columns` (line = padded x, position = padded y).
+#[derive(Debug, Clone)]
+pub struct BitTables {
+    pub rows: BitLines,
+    pub columns: BitLines,
+}
+
+impl BitTables {
+    /// The tables of a 2D grid (of the z = 0 slice of a 3D one).
+    pub fn build(grid: &OccupancyGrid) -> Self {
+        let [px, py, pz] = grid.padded_dims();
+        let cells = grid.cells();
+        let (mut rows, mut columns) = (BitLines::new(py, px), BitLines::new(px, py));
+        for x in 0..px {
+            for y in 0..py {
+                if cells[(x * py + y) * pz] == 0 {
+                    rows.set_free(y, x);
+                    columns.set_free(x, y);
+                }
+            }
+        }
+        Self { rows, columns }
+    }
+}
+
+impl OccupancyGrid {
+    /// The bit tables of a 2D grid, built on first use and kept with the grid.
+    pub fn bit_tables(&self) -> &BitTables {
+        self.bit_tables.get_or_init(|| BitTables::build(self))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_read_cells_and_the_border() {
+        let flags: Vec<bool> = (0..70 * 3).map(|i| i % 7 == 0).collect();
+        let g = OccupancyGrid::from_blocked(&[70, 3], flags).unwrap();
+        let t = g.bit_tables();
+        let free = |x: isize, y: usize| {
+            (0..72).contains(&x) && !g.is_blocked([x as i64 - 1, y as i64 - 1, 0])
+        };
+        for y in 0..5 {
+            for base in -64..72isize {
+                let w = t.rows.window(y, base);
+                let back = t.rows.window_back(y, base.max(0));
+                for i in 0..64isize {
+                    assert_eq!(
+                        w >> i & 1 == 1,
+                        free(base + i, y),
+                        "y {y} base {base} i {i}"
+                    );
+                    let top = base.max(0);
+                    assert_eq!(back >> i & 1 == 1, free(top - i, y), "back {top} {i}");
+                }
+            }
+        }
+        for x in 0..72 {
+            let w = t.columns.window(x, -1);
+            for y in 0..5 {
+                assert_eq!(w >> (y + 1) & 1 == 1, free(x as isize, y), "x {x} y {y}");
+            }
+        }
+    }
+}

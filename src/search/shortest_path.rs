@@ -1,0 +1,160 @@
+//! The optimal octile path by the fastest exact search for the options: jump-point search where
+//! it is exact (2D grids, both corner rules), A* (weight 1, octile) elsewhere (3D grids).
+use super::astar::{astar, SearchOptions, SearchOutcome};
+use super::jps::{jps, JumpOptions};
+use super::radius::RadiusGrid;
+use super::workspace::{Workspace, WorkspacePool};
+use crate::error::{CoreError, Result};
+use crate::grid::OccupancyGrid;
+use crate::invalid;
+use rayon::prelude::*;
+use std::str::FromStr;
+
+/// Which search `shortest_path` runs; `Auto` picks jump-point search where it is exact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Algorithm {
+    Auto,
+    Jps,
+    Astar,
+}
+
+impl Algorithm {
+    pub const NAMES: [&'static str; 3] = ["auto", "jps", "astar"];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::Auto => "auto",
+            Algorithm::Jps => "jps",
+            Algorithm::Astar => "astar",
+        }
+    }
+
+    /// The search that runs on `grid`: `Auto` is JPS on 2D grids and A* on 3D ones.
+    pub fn resolve(self, grid: &OccupancyGrid) -> Algorithm {
+        match self {
+            Algorithm::Auto if grid.ndim() == 2 => Algorithm::Jps,
+            Algorithm::Auto => Algorithm::Astar,
+            other => other,
+        }
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = CoreError;
+
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(Algorithm::Auto),
+            "jps" => Ok(Algorithm::Jps),
+            "astar" => Ok(Algorithm::Astar),
+            _ => Err(invalid!(
+                "algorithm: unknown name {s:?}; accepted: {}",
+                Algorithm::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
+/// Options of `shortest_path`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PathOptions {
+    pub algorithm: Algorithm,
+    pub corner_cutting: bool,
+    pub max_expansions: Option<u64>,
+}
+
+/// A shortest path, the search that found it (never `Auto`) and, for JPS, its jump points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShortestPath {
+    pub outcome: SearchOutcome,
+    pub algorithm: Algorithm,
+    pub jump_points: Option<Vec<[usize; 3]>>,
+}
+
+/// The optimal octile path from `start` to `goal` by the search `options.algorithm` names.
+pub fn shortest_path(
+    grid: &OccupancyGrid,
+    start: &[i64],
+    goal: &[i64],
+    options: &PathOptions,
+    ws: &mut Workspace,
+) -> Result<ShortestPath> {
+    let algorithm = options.algorithm.resolve(grid);
+    if algorithm == Algorithm::Jps {
+        let o = JumpOptions {
+            corner_cutting: options.corner_cutting,
+            max_expansions: options.max_expansions,
+        };
+        let out = jps(grid, start, goal, &o, ws)?;
+        return Ok(ShortestPath {
+            outcome: out.outcome,
+            algorithm,
+            jump_points: Some(out.jump_points),
+        });
+    }
+    let o = SearchOptions {
+        corner_cutting: options.corner_cutting,
+        max_expansions: options.max_expansions,
+        ..SearchOptions::default()
+    };
+    Ok(ShortestPath {
+        outcome: astar(grid, start, goal, &o, ws)?,
+        algorithm,
+        jump_points: None,
+    })
+}
+
+impl RadiusGrid<'_> {
+    /// `shortest_path` with the clearance guarantee (on the exact inflation).
+    pub fn shortest_path(
+        &self,
+        start: &[i64],
+        goal: &[i64],
+        options: &PathOptions,
+        ws: &mut Workspace,
+    ) -> Result<ShortestPath> {
+        self.check("start", start)?;
+        self.check("goal", goal)?;
+        shortest_path(self.planning(), start, goal, options, ws)
+    }
+
+    /// Many queries in parallel on all cores; each result is that query's own `Result`.
+    pub fn shortest_path_many(
+        &self,
+        queries: &[(Vec<i64>, Vec<i64>)],
+        options: &PathOptions,
+        pool: &WorkspacePool,
+    ) -> Vec<Result<ShortestPath>> {
+        queries
+            .par_iter()
+            .map(|(s, g)| pool.with(|ws| self.shortest_path(s, g, options, ws)))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auto_resolves_by_dimension_and_names_are_checked() {
+        let g2 = OccupancyGrid::empty(&[5, 5]).unwrap();
+        let g3 = OccupancyGrid::empty(&[3, 3, 3]).unwrap();
+        let mut ws = Workspace::default();
+        let o = PathOptions {
+            algorithm: Algorithm::Auto,
+            corner_cutting: false,
+            max_expansions: None,
+        };
+        let r = shortest_path(&g2, &[0, 0], &[4, 2], &o, &mut ws).unwrap();
+        assert_eq!(r.algorithm, Algorithm::Jps);
+        assert!(r.jump_points.is_some());
+        let r = shortest_path(&g3, &[0, 0, 0], &[2, 2, 1], &o, &mut ws).unwrap();
+        assert_eq!((r.algorithm, r.jump_points), (Algorithm::Astar, None));
+        let e = "dijkstra".parse::<Algorithm>().unwrap_err().to_string();
+        assert!(
+            e.starts_with("algorithm:") && e.contains("auto, jps, astar"),
+            "{e}"
+        );
+    }
+}
