@@ -16,12 +16,22 @@ from ._core import OccupancyGrid
 from .maps import terrain
 from .methods import fusion
 from .result import PlanResult, Status
-from .search import HEURISTICS, astar, astar_many, clearance, line_of_sight
+from .search import (
+    ALGORITHMS,
+    HEURISTICS,
+    astar,
+    astar_many,
+    clearance,
+    line_of_sight,
+    shortest_path,
+    shortest_path_many,
+)
 
 _sys.modules[__name__ + ".fusion"] = fusion
 _sys.modules[__name__ + ".terrain"] = terrain
 
 __all__ = [
+    "ALGORITHMS",
     "HEURISTICS",
     "OccupancyGrid",
     "PlanResult",
@@ -37,6 +47,8 @@ __all__ = [
     "metrics",
     "postprocess",
     "search",
+    "shortest_path",
+    "shortest_path_many",
     "terrain",
 ]
 __version__ = "0.1.0"

@@ -92,6 +92,26 @@ def search_many(
     neighborhood: str = "full",
     radius: float = 0.0,
 ) -> list[_RawResult]: ...
+def shortest_path(
+    grid: _ArrayLike,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    corner_cutting: bool = False,
+    algorithm: str = "auto",
+    max_expansions: Optional[int] = None,
+    radius: float = 0.0,
+) -> tuple[_RawResult, str, Optional[npt.NDArray[np.int64]]]: ...
+def shortest_path_many(
+    grid: _ArrayLike,
+    starts: Sequence[Sequence[int]],
+    goals: Sequence[Sequence[int]],
+    *,
+    corner_cutting: bool = False,
+    algorithm: str = "auto",
+    max_expansions: Optional[int] = None,
+    radius: float = 0.0,
+) -> list[tuple[_RawResult, str, Optional[npt.NDArray[np.int64]]]]: ...
 def line_of_sight(grid: _ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
 def clearance(grid: _ArrayLike, path: npt.NDArray[np.float64]) -> float: ...
 def path_length(path: npt.NDArray[np.float64]) -> float: ...

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal, TypeVar, get_args
+from typing import Any, Literal, Optional, TypeVar, get_args
 
 import numpy as np
 
@@ -93,7 +93,10 @@ class PlanResult(Result):
     ``fallback_used`` tells that the five-direction search failed and the full neighbourhood
     found the result. ``message`` says why nothing was found: the budget, an unreachable goal,
     or, with a ``radius``, whether the radius blocked it (the goal is reachable at radius 0);
-    empty when found.
+    empty when found. ``algorithm`` names the search that ran (``"astar"`` or ``"jps"``, see
+    :func:`uavplan.shortest_path`); for jump-point search ``expanded`` counts expanded jump
+    points and ``jump_points`` holds the ``(M, d)`` jump points the path runs through, start and
+    goal included (``None`` for A*).
     """
 
     cost: float
@@ -102,11 +105,22 @@ class PlanResult(Result):
     fallback_used: bool = False
     memory_bytes: int = field(default=0, repr=False)
     message: str = ""
+    algorithm: str = "astar"
+    jump_points: Optional[np.ndarray] = field(default=None, repr=False)
 
     @classmethod
-    def _from_core(cls, raw: tuple, grid: Any = None, message: str = "") -> PlanResult:
+    def _from_core(
+        cls,
+        raw: tuple,
+        grid: Any = None,
+        message: str = "",
+        algorithm: str = "astar",
+        jump_points: Optional[np.ndarray] = None,
+    ) -> PlanResult:
         status, path, cost, expanded, generated, elapsed_s, length, turning, fallback_used, memory_bytes = raw
         path.flags.writeable = False
+        if jump_points is not None:
+            jump_points.flags.writeable = False
         found = status == "found"
         return cls(
             status=status,
@@ -120,4 +134,6 @@ class PlanResult(Result):
             fallback_used=fallback_used,
             memory_bytes=memory_bytes,
             message=message,
+            algorithm=algorithm,
+            jump_points=jump_points,
         )._planned_on(grid)

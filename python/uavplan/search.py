@@ -8,7 +8,16 @@ from . import _core
 from ._args import occupancy, points, real
 from .result import PlanResult
 
-__all__ = ["HEURISTICS", "astar", "astar_many", "clearance", "line_of_sight"]
+__all__ = [
+    "ALGORITHMS",
+    "HEURISTICS",
+    "astar",
+    "astar_many",
+    "clearance",
+    "line_of_sight",
+    "shortest_path",
+    "shortest_path_many",
+]
 
 
 def _check_weight(weight: object) -> None:
@@ -17,6 +26,7 @@ def _check_weight(weight: object) -> None:
         raise TypeError("weight: expected a real number >= 1, got None")
 
 HEURISTICS = ("octile", "euclidean", "manhattan", "chebyshev", "zero")
+ALGORITHMS = ("auto", "jps", "astar")
 
 
 def astar(
@@ -87,6 +97,66 @@ def astar_many(
     return [
         PlanResult._from_core(raw, grid, _why(raw, grid, s, g, radius, options)) for raw, s, g in zip(raws, starts, goals)
     ]
+
+
+def shortest_path(
+    grid: Any,
+    start: Sequence[int],
+    goal: Sequence[int],
+    *,
+    corner_cutting: bool = False,
+    algorithm: str = "auto",
+    max_expansions: Optional[int] = None,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> PlanResult:
+    """The optimal octile path from ``start`` to ``goal``: the cost of :func:`astar` with its
+    defaults, found faster. ``algorithm``: ``"jps"``, jump-point search (Harabor & Grastien
+    2011, block-based as in their 2014 paper; 2D grids, both corner rules), ``"astar"``, or
+    ``"auto"`` (default): JPS on 2D grids, A* on 3D ones. :attr:`PlanResult.algorithm` names the
+    search that ran. The ``path`` is the full cell path with adjacent steps, like A*'s; JPS also
+    returns :attr:`PlanResult.jump_points`, and its ``expanded`` (and ``max_expansions``) counts
+    expanded jump points. Ties between equally short paths may be broken differently from
+    :func:`astar`. ``grid``, ``corner_cutting``, ``radius``, ``threshold`` and ``unknown`` are
+    as for :func:`astar` (a radius plans on the exact inflation); the interpreter is released
+    during the search, and :attr:`PlanResult.message` says why nothing was found."""
+    _check_algorithm(algorithm)
+    grid = occupancy(grid, None, "shortest_path", threshold, unknown)
+    options = dict(corner_cutting=corner_cutting, max_expansions=max_expansions)
+    radius = real("radius", radius)
+    raw, ran, jumps = _core.shortest_path(grid, start, goal, algorithm=algorithm, radius=radius, **options)
+    return PlanResult._from_core(raw, grid, _why(raw, grid, start, goal, radius, options), ran, jumps)
+
+
+def shortest_path_many(
+    grid: Any,
+    starts: Sequence[Sequence[int]],
+    goals: Sequence[Sequence[int]],
+    *,
+    corner_cutting: bool = False,
+    algorithm: str = "auto",
+    max_expansions: Optional[int] = None,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> list[PlanResult]:
+    """Many queries ``starts[i] -> goals[i]`` of :func:`shortest_path` on one grid, in parallel
+    on all cores with the interpreter released. Options as for :func:`shortest_path`."""
+    _check_algorithm(algorithm)
+    grid = occupancy(grid, None, "shortest_path_many", threshold, unknown)
+    options = dict(corner_cutting=corner_cutting, max_expansions=max_expansions)
+    radius = real("radius", radius)
+    raws = _core.shortest_path_many(grid, starts, goals, algorithm=algorithm, radius=radius, **options)
+    return [
+        PlanResult._from_core(raw, grid, _why(raw, grid, s, g, radius, options), ran, jumps)
+        for (raw, ran, jumps), s, g in zip(raws, starts, goals)
+    ]
+
+
+def _check_algorithm(algorithm: object) -> None:
+    if not isinstance(algorithm, str):
+        raise TypeError(f"algorithm: expected one of {', '.join(ALGORITHMS)}, got {type(algorithm).__name__}")
 
 
 def _why(raw: tuple, grid: Any, start: Any, goal: Any, radius: float, options: dict) -> str:

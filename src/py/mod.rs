@@ -6,6 +6,7 @@ mod geometry;
 mod grid;
 mod path;
 mod search;
+mod shortest_path;
 mod terrain3d;
 
 use crate::error::CoreError;
@@ -26,6 +27,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::search_many, m)?)?;
+    m.add_function(wrap_pyfunction!(shortest_path::shortest_path, m)?)?;
+    m.add_function(wrap_pyfunction!(shortest_path::shortest_path_many, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::line_of_sight, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::clearance, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::path_length, m)?)?;

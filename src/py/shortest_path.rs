@@ -1,0 +1,105 @@
+//! Bindings of `shortest_path`: one query, or many in parallel, with the interpreter released.
+use super::convert::{cell, cells, positive_count, rows_array};
+use super::grid::PyOccupancyGrid;
+use super::search::outcome;
+use crate::search::{Algorithm, PathOptions, RadiusGrid, ShortestPath};
+use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// (search outcome as `search` returns it, the algorithm that ran, jump points or None)
+fn converted<'py>(py: Python<'py>, r: ShortestPath, d: usize) -> PyResult<Bound<'py, PyTuple>> {
+    let jumps = r
+        .jump_points
+        .map(|j| rows_array(py, &j, d))
+        .transpose()?;
+    (outcome(py, r.outcome, d)?, r.algorithm.as_str(), jumps).into_pyobject(py)
+}
+
+fn options(
+    algorithm: &str,
+    corner_cutting: bool,
+    max_expansions: Option<Bound<'_, PyAny>>,
+) -> PyResult<PathOptions> {
+    Ok(PathOptions {
+        algorithm: algorithm.parse::<Algorithm>()?,
+        corner_cutting,
+        max_expansions: max_expansions
+            .as_ref()
+            .map(|v| positive_count("max_expansions", v))
+            .transpose()?,
+    })
+}
+
+#[pyfunction]
+#[pyo3(signature = (grid, start, goal, *, corner_cutting=false, algorithm="auto",
+    max_expansions=None, radius=0.0))]
+pub fn shortest_path<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    start: &Bound<'py, PyAny>,
+    goal: &Bound<'py, PyAny>,
+    corner_cutting: bool,
+    algorithm: &str,
+    max_expansions: Option<Bound<'py, PyAny>>,
+    radius: f64,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let (s, t) = (cell("start", start)?, cell("goal", goal)?);
+    let opts = options(algorithm, corner_cutting, max_expansions)?;
+    let inner = g.get();
+    let (grid, pool) = (&*inner.grid, &*inner.pool);
+    let out = py.detach(|| {
+        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting)?;
+        pool.with(|ws| rg.shortest_path(&s, &t, &opts, ws))
+    })?;
+    converted(py, out, grid.ndim())
+}
+
+#[pyfunction]
+#[pyo3(signature = (grid, starts, goals, *, corner_cutting=false, algorithm="auto",
+    max_expansions=None, radius=0.0))]
+pub fn shortest_path_many<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    starts: &Bound<'py, PyAny>,
+    goals: &Bound<'py, PyAny>,
+    corner_cutting: bool,
+    algorithm: &str,
+    max_expansions: Option<Bound<'py, PyAny>>,
+    radius: f64,
+) -> PyResult<Vec<Bound<'py, PyTuple>>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
+    if s.len() != t.len() {
+        return Err(PyValueError::new_err(format!(
+            "starts, goals: must have the same length, got {} starts and {} goals",
+            s.len(),
+            t.len()
+        )));
+    }
+    let opts = options(algorithm, corner_cutting, max_expansions)?;
+    let inner = g.get();
+    let (grid, pool) = (&*inner.grid, &*inner.pool);
+    let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
+    let results = py.detach(|| {
+        RadiusGrid::new(grid, radius, opts.corner_cutting)
+            .map(|rg| rg.shortest_path_many(&queries, &opts, pool))
+    })?;
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| match r {
+            Ok(o) => converted(py, o, grid.ndim()),
+            Err(e) => {
+                let err: PyErr = e.into();
+                let msg = format!("query {i}: {}", err.value(py));
+                Err(if err.is_instance_of::<PyIndexError>(py) {
+                    PyIndexError::new_err(msg)
+                } else {
+                    PyValueError::new_err(msg)
+                })
+            }
+        })
+        .collect()
+}
