@@ -1,0 +1,296 @@
+"""uavplan.shortest_path: jump-point search and A* against an independent Dijkstra, on random
+and jump-stressing grids under both corner rules, on the MovingAI benchmarks, with a radius, and
+its errors."""
+
+import heapq
+import math
+import warnings
+
+import numpy as np
+import pytest
+import uavplan
+from hypothesis import HealthCheck, given, note, settings
+from hypothesis import strategies as st
+from pathcheck import grid_path_problem, path_cost, reference_cost
+from test_movingai import (
+    BENCH_2D,
+    BENCH_3D,
+    OLD_GENERATION,
+    REFERENCE_SAMPLE,
+    SMALL_2D,
+    evenly_spaced,
+    load_2d,
+    published_tolerance,
+    result_problem,
+)
+from uavplan.maps import load_movingai, load_movingai_scenarios
+
+# As in test_properties: hypothesis's failure report imports libcst, which warns on import.
+with warnings.catch_warnings():
+    warnings.filterwarnings("ignore", "mypy_extensions.TypedDict", DeprecationWarning)
+    try:
+        import libcst  # noqa: F401
+    except ImportError:
+        pass
+
+SETTINGS = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# Widths around the 64-bit words of the bit tables, and the 62-cell rounds of a scan.
+WIDTHS = [1, 2, 3, 61, 62, 63, 64, 65, 66, 126, 127, 128, 130]
+
+
+def dijkstra(grid, start, goal, corner_cutting):
+    """Optimal octile cost by Dijkstra over the 8 moves (heapq), inf if unreachable."""
+    nx, ny = grid.shape
+
+    def free(x, y):
+        return 0 <= x < nx and 0 <= y < ny and not grid[x, y]
+
+    dist = {start: 0.0}
+    heap = [(0.0, start)]
+    while heap:
+        d, (x, y) = heapq.heappop(heap)
+        if (x, y) == goal:
+            return d
+        if d > dist[(x, y)]:
+            continue
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                if (dx, dy) == (0, 0) or not free(x + dx, y + dy):
+                    continue
+                if dx and dy and not corner_cutting and not (free(x + dx, y) and free(x, y + dy)):
+                    continue
+                nd = d + (math.sqrt(2) if dx and dy else 1.0)
+                if nd < dist.get((x + dx, y + dy), math.inf):
+                    dist[(x + dx, y + dy)] = nd
+                    heapq.heappush(heap, (nd, (x + dx, y + dy)))
+    return math.inf
+
+
+@st.composite
+def random_grids(draw):
+    """0-45 % obstacles, one side drawn around word sizes, either orientation."""
+    long = draw(st.sampled_from(WIDTHS) | st.integers(1, 140))
+    short = draw(st.integers(1, 16))
+    shape = (long, short) if draw(st.booleans()) else (short, long)
+    percent = draw(st.integers(0, 45))
+    seed = draw(st.integers(0, 2**32 - 1))
+    return np.random.default_rng(seed).random(shape) < percent / 100
+
+
+@st.composite
+def stress_grids(draw):
+    """Grids built to stress jumping: corridors between walls with random gaps, checkerboards
+    with holes, walls with single-cell gaps; either orientation."""
+    kind = draw(st.sampled_from(["corridors", "checkerboard", "gaps"]))
+    nx = draw(st.sampled_from(WIDTHS))
+    ny = draw(st.integers(1, 20))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    grid = np.zeros((nx, ny), dtype=bool)
+    if kind == "corridors":
+        grid[:, 1::2] = True
+        for y in range(1, ny, 2):
+            grid[rng.integers(0, nx, size=max(1, nx // 40)), y] = False
+    elif kind == "checkerboard":
+        x, y = np.indices((nx, ny))
+        grid = (x + y) % 2 == 0
+        grid[rng.random((nx, ny)) < 0.1] = False
+    else:
+        for x in range(2, nx, draw(st.integers(2, 9))):
+            grid[x, :] = True
+            grid[x, rng.integers(0, ny)] = False
+    return grid if draw(st.booleans()) else grid.T.copy()
+
+
+def ends(draw, grid):
+    """A start and goal cell: usually free, sometimes anything (blocked ends must error)."""
+    free = np.argwhere(~grid)
+    if len(free) == 0 or draw(st.integers(0, 9)) == 0:
+        pick = st.tuples(st.integers(0, grid.shape[0] - 1), st.integers(0, grid.shape[1] - 1))
+        return draw(pick), draw(pick)
+    i, j = draw(st.integers(0, len(free) - 1)), draw(st.integers(0, len(free) - 1))
+    return tuple(map(int, free[i])), tuple(map(int, free[j]))
+
+
+def check_against_dijkstra(grid, start, goal, corner_cutting, algorithm):
+    note(f"grid {grid.shape} {start} -> {goal} cc={corner_cutting} {algorithm}")
+    try:
+        want = uavplan.astar(grid, start, goal, corner_cutting=corner_cutting)
+    except ValueError as e:
+        with pytest.raises(ValueError) as got:
+            uavplan.shortest_path(grid, start, goal, corner_cutting=corner_cutting, algorithm=algorithm)
+        assert str(got.value) == str(e)
+        return
+    r = uavplan.shortest_path(grid, start, goal, corner_cutting=corner_cutting, algorithm=algorithm)
+    assert r.algorithm == algorithm
+    assert r.status == want.status
+    expected = dijkstra(grid, start, goal, corner_cutting)
+    if math.isinf(expected):
+        assert r.status == "no_path" and len(r.path) == 0 and r.cost == math.inf
+        assert "not reachable" in r.message
+        return
+    assert r.found and abs(r.cost - expected) <= 1e-9
+    assert grid_path_problem(grid, r.path, start, goal, corner_cutting) is None
+    assert abs(path_cost(r.path) - r.cost) <= 1e-9
+    if algorithm == "jps":
+        jumps = {tuple(p) for p in r.jump_points}
+        assert jumps <= {tuple(p) for p in r.path}
+        assert tuple(r.jump_points[0]) == start and tuple(r.jump_points[-1]) == goal
+        assert r.expanded <= want.expanded
+
+
+@SETTINGS
+@given(data=st.data(), corner_cutting=st.booleans(), algorithm=st.sampled_from(["jps", "astar"]))
+def test_random_grids_match_dijkstra(data, corner_cutting, algorithm):
+    grid = data.draw(random_grids())
+    start, goal = ends(data.draw, grid)
+    check_against_dijkstra(grid, start, goal, corner_cutting, algorithm)
+
+
+@SETTINGS
+@given(data=st.data(), corner_cutting=st.booleans())
+def test_stress_grids_match_dijkstra(data, corner_cutting):
+    grid = data.draw(stress_grids())
+    start, goal = ends(data.draw, grid)
+    check_against_dijkstra(grid, start, goal, corner_cutting, "jps")
+
+
+@pytest.mark.parametrize("corner_cutting", [False, True])
+@pytest.mark.parametrize("shape", [(1, 300), (300, 1), (1, 1), (65, 65), (130, 3)])
+def test_open_lines_and_start_equals_goal(shape, corner_cutting):
+    grid = np.zeros(shape, dtype=bool)
+    goal = (shape[0] - 1, shape[1] - 1)
+    r = uavplan.shortest_path(grid, (0, 0), goal, corner_cutting=corner_cutting)
+    assert r.cost == pytest.approx(dijkstra(grid, (0, 0), goal, corner_cutting), abs=1e-9)
+    assert len(r.path) == max(shape) and r.algorithm == "jps"
+    same = uavplan.shortest_path(grid, goal, goal, corner_cutting=corner_cutting)
+    assert same.found and same.cost == 0.0 and same.path.tolist() == [list(goal)]
+
+
+def test_unreachable_and_budget():
+    grid = np.zeros((70, 5), dtype=bool)
+    grid[66, :] = True
+    r = uavplan.shortest_path(grid, (0, 0), (69, 4))
+    assert r.status == "no_path" and r.jump_points.shape == (0, 2)
+    assert "not reachable" in r.message
+    grid[66, :] = False
+    grid[5:60, 2] = True
+    r = uavplan.shortest_path(grid, (0, 0), (69, 4), max_expansions=1)
+    assert r.status == "budget_exhausted" and "max_expansions=1" in r.message
+
+
+def test_many_matches_single_queries():
+    rng = np.random.default_rng(0)
+    grid = rng.random((100, 90)) < 0.25
+    free = np.argwhere(~grid)
+    starts = [tuple(map(int, free[i])) for i in rng.integers(0, len(free), 30)]
+    goals = [tuple(map(int, free[i])) for i in rng.integers(0, len(free), 30)]
+    g = uavplan.OccupancyGrid(grid)
+    many = uavplan.shortest_path_many(g, starts, goals)
+    for s, t, r in zip(starts, goals, many):
+        one = uavplan.shortest_path(g, s, t)
+        assert (r.status, r.cost, r.path.tolist()) == (one.status, one.cost, one.path.tolist())
+        assert r.status == uavplan.astar(g, s, t).status
+    with pytest.raises(ValueError, match="starts, goals"):
+        uavplan.shortest_path_many(g, starts, goals[:-1])
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    radius=st.floats(0.1, 2.5),
+    shape=st.tuples(st.integers(4, 70), st.integers(4, 30)),
+)
+def test_radius_cost_equals_astar_and_keeps_clearance(seed, radius, shape):
+    rng = np.random.default_rng(seed)
+    grid = rng.random(shape) < 0.08
+    free = np.argwhere(~grid)
+    if len(free) < 2:
+        return
+    start, goal = (tuple(map(int, free[i])) for i in rng.integers(0, len(free), 2))
+    try:
+        want = uavplan.astar(grid, start, goal, radius=radius)
+    except ValueError as e:
+        with pytest.raises(ValueError) as got:
+            uavplan.shortest_path(grid, start, goal, radius=radius)
+        assert str(got.value) == str(e)
+        return
+    r = uavplan.shortest_path(grid, start, goal, radius=radius)
+    assert r.status == want.status and r.message == want.message
+    if r.found:
+        assert abs(r.cost - want.cost) <= 1e-9
+        assert uavplan.clearance(grid, r.path.astype(float)) >= radius - 1e-9
+        assert r.min_clearance >= radius - 1e-9
+
+
+def test_errors_name_the_argument():
+    grid = np.zeros((5, 5), dtype=bool)
+    grid[2, 2] = True
+    with pytest.raises(ValueError, match=r"algorithm: unknown name "dijkstra"; accepted: auto, jps, astar"):
+        uavplan.shortest_path(grid, (0, 0), (4, 4), algorithm="dijkstra")
+    with pytest.raises(TypeError, match="algorithm: expected one of auto, jps, astar"):
+        uavplan.shortest_path(grid, (0, 0), (4, 4), algorithm=1)
+    with pytest.raises(ValueError, match="goal: cell"):
+        uavplan.shortest_path(grid, (0, 0), (2, 2))
+    with pytest.raises(IndexError, match="start"):
+        uavplan.shortest_path(grid, (5, 0), (1, 1))
+    with pytest.raises(ValueError, match="max_expansions"):
+        uavplan.shortest_path(grid, (0, 0), (4, 4), max_expansions=0)
+    with pytest.raises(ValueError, match="radius: needs corner_cutting=False"):
+        uavplan.shortest_path(grid, (0, 0), (4, 4), radius=0.5, corner_cutting=True)
+    with pytest.raises(ValueError, match="start: cell .* closer than radius"):
+        uavplan.shortest_path(grid, (0, 0), (4, 4), radius=0.6)
+    with pytest.raises(ValueError, match='algorithm: "jps" is implemented for 2D grids'):
+        uavplan.shortest_path(np.zeros((3, 3, 3)), (0, 0, 0), (2, 2, 2), algorithm="jps")
+    r = uavplan.shortest_path(np.zeros((3, 3, 3)), (0, 0, 0), (2, 2, 1))
+    assert (r.algorithm, r.jump_points) == ("astar", None)
+    assert r.cost == pytest.approx(math.sqrt(3) + math.sqrt(2))
+
+
+def test_plan_result_stays_backward_compatible():
+    r = uavplan.astar(np.zeros((4, 4)), (0, 0), (3, 3))
+    assert (r.algorithm, r.jump_points) == ("astar", None)
+    j = uavplan.shortest_path(np.zeros((4, 4)), (0, 0), (3, 3))
+    assert not j.jump_points.flags.writeable and j.jump_points.tolist() == [[0, 0], [3, 3]]
+
+
+def assert_matches_published(grid, sample, old_generation, algorithm):
+    results = uavplan.shortest_path_many(
+        grid, [s.start for _, s in sample], [s.goal for _, s in sample], algorithm=algorithm
+    )
+    failures = []
+    for (index, scenario), result in zip(sample, results):
+        assert result.algorithm == algorithm
+        problem = result_problem(
+            grid, scenario, result, scenario.optimal, published_tolerance(scenario, old_generation)
+        )
+        if problem:
+            failures.append(f"scenario #{index} {scenario.start} -> {scenario.goal}: {problem}")
+    assert not failures, f"{len(failures)} of {len(sample)} failed:\n" + "\n".join(failures[:20])
+
+
+@pytest.mark.parametrize("algorithm", ["jps", "astar"])
+@pytest.mark.parametrize("name", BENCH_2D)
+def test_published_optima_2d(request, name, algorithm):
+    grid, sample = load_2d(request, name, BENCH_2D[name][1])
+    assert_matches_published(grid, sample, name in OLD_GENERATION, algorithm)
+
+
+@pytest.mark.parametrize("name", BENCH_3D)
+def test_published_optima_3d(movingai, name):
+    grid = load_movingai(movingai / "3d" / f"{name}.3dmap")
+    scenarios = load_movingai_scenarios(movingai / "3d" / f"{name}.3dmap.3dscen")
+    assert_matches_published(grid, evenly_spaced(scenarios, BENCH_3D[name]), False, "astar")
+
+
+@pytest.mark.parametrize("corner_cutting", [False, True], ids=["no-corner-cutting", "corner-cutting"])
+@pytest.mark.parametrize("name", SMALL_2D)
+def test_jps_matches_reference_2d(request, name, corner_cutting):
+    grid, sample = load_2d(request, name, REFERENCE_SAMPLE)
+    failures = []
+    for index, scenario in sample:
+        result = uavplan.shortest_path(grid, scenario.start, scenario.goal, corner_cutting=corner_cutting)
+        expected = reference_cost(grid, scenario.start, scenario.goal, corner_cutting)
+        problem = result_problem(grid, scenario, result, expected, 1e-9 * expected, corner_cutting)
+        if problem:
+            failures.append(f"scenario #{index} {scenario.start} -> {scenario.goal}: {problem}")
+    assert not failures, f"{len(failures)} of {len(sample)} failed:\n" + "\n".join(failures[:20])
