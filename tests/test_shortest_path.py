@@ -225,7 +225,7 @@ def test_radius_cost_equals_astar_and_keeps_clearance(seed, radius, shape):
 def test_errors_name_the_argument():
     grid = np.zeros((5, 5), dtype=bool)
     grid[2, 2] = True
-    with pytest.raises(ValueError, match=r"algorithm: unknown name "dijkstra"; accepted: auto, jps, astar"):
+    with pytest.raises(ValueError, match='algorithm: unknown name "dijkstra"; accepted: auto, jps, astar'):
         uavplan.shortest_path(grid, (0, 0), (4, 4), algorithm="dijkstra")
     with pytest.raises(TypeError, match="algorithm: expected one of auto, jps, astar"):
         uavplan.shortest_path(grid, (0, 0), (4, 4), algorithm=1)
