@@ -15,6 +15,10 @@ def test_plan_prints_the_optimal_cost(capsys):
     cost = astar(maps.load_movingai(MAP), (0, 0), (31, 31)).cost
     assert "status:     found" in out
     assert f"cost:       {cost:.6f}" in out
+    assert "algorithm:  jps" in out
+    assert cli.main(["plan", str(MAP), "--start", "0,0", "--goal", "31,31", "--heuristic", "zero"]) == 0
+    out = capsys.readouterr().out
+    assert "algorithm:  astar" in out and f"cost:       {cost:.6f}" in out
 
 
 def test_plan_reports_no_path_with_exit_code_1(tmp_path, capsys):

@@ -32,10 +32,15 @@ def _load_grid(path: str):
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from .search import astar
+    from .search import astar, shortest_path
 
     grid = _load_grid(args.map)
-    result = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting)
+    if args.heuristic == "octile":
+        # The octile A* path's cost, by the fastest exact search (JPS in 2D).
+        result = shortest_path(grid, args.start, args.goal, corner_cutting=args.corner_cutting)
+    else:
+        result = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting)
+    print(f"algorithm:  {result.algorithm}")
     print(f"status:     {result.status}")
     if result.found:
         print(f"cost:       {result.cost:.6f}")
@@ -136,8 +141,9 @@ def _parser() -> argparse.ArgumentParser:
         "--heuristic",
         default="octile",
         choices=("octile", "euclidean", "manhattan", "chebyshev", "zero"),
-        help="octile (default), euclidean, chebyshev and zero are admissible and give a shortest path; manhattan "
-        "overestimates diagonal moves, so its path may be longer than the shortest",
+        help="octile (default: uavplan.shortest_path, jump-point search in 2D), euclidean, chebyshev and zero "
+        "(A*) are admissible and give a shortest path; manhattan overestimates diagonal moves, so its path may be "
+        "longer than the shortest",
     )
     plan.set_defaults(run=_plan)
 
