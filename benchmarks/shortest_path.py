@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Time uavplan.shortest_path (jump-point search) against its A* and the fastest peer of the
+same move rule (tcod; with corner cutting also pyastar2d), prepared and one-shot.
+
+Prepared: the grid (uavplan.OccupancyGrid, tcod's graph, pyastar2d's weights) is built once and
+warmed by one query; the best of the repeated queries is reported. One-shot: one call from the
+NumPy array, the peer's grid building included. Random maps (corner to corner) at 1024² and
+2048² (and 4096² one-shot), 20 % and 30 % obstacles, both corner rules; the MovingAI 2D maps
+(their longest scenarios), with the geometric mean of tcod's time over JPS's and JPS's
+expansions against A*'s. Every path is checked (peers.check_path) and its cost compared with
+the optimum. Targets (issue 11): >= 10x the fastest same-rule peer, prepared and one-shot, and
+faster than pyastar2d's one-shot. Results go to benchmarks/results/shortest_path[-quick].{json,md}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import math
+import platform
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import uavplan
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from peers import (  # noqa: E402
+    CONVENTIONS,
+    Config,
+    PyAstar2dPeer,
+    Query,
+    TcodPeer,
+    check_path,
+    core_build,
+    cpu_model,
+    movingai_problems,
+    random_problem,
+    to_json,
+)
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def best(run: Callable[[], Any], repeats: int) -> tuple[float, Any]:
+    """(best seconds, last result) of `repeats` calls, garbage collection off while timed."""
+    times, out = [], None
+    for _ in range(repeats):
+        gc.collect()
+        gc.disable()
+        try:
+            t0 = time.perf_counter()
+            out = run()
+            times.append(time.perf_counter() - t0)
+        finally:
+            gc.enable()
+    return min(times), out
+
+
+def peer_timing(peer: Any, blocked: np.ndarray, q: Query, cc: bool, repeats: int) -> dict:
+    """A peer's prepared query time (its own timer, around the library call) and one-shot time
+    (grid building + query), and its path's cost."""
+    state = peer.prepare(blocked, cc)
+    peer.solve(state, q, cc)
+    runs = [peer.solve(state, q, cc) for _ in range(repeats)]
+    prepared = min(r.seconds for r in runs)
+    oneshot, run = best(lambda: peer.solve(peer.prepare(blocked, cc), q, cc), repeats)
+    problem, cost = check_path(runs[-1].path, blocked, q, cc)
+    return {"prepared_s": prepared, "oneshot_s": oneshot, "cost": cost, "invalid": problem}
+
+
+def ours(blocked: np.ndarray, q: Query, cc: bool, algorithm: str, repeats: int) -> dict:
+    grid = uavplan.OccupancyGrid(blocked)
+    run = lambda g: uavplan.shortest_path(g, q.start, q.goal, corner_cutting=cc, algorithm=algorithm)  # noqa: E731
+    run(grid)
+    prepared, r = best(lambda: run(grid), repeats)
+    oneshot, _ = best(lambda: run(blocked), repeats)
+    problem, cost = check_path(r.path if r.found else None, blocked, q, cc)
+    return {
+        "prepared_s": prepared,
+        "oneshot_s": oneshot,
+        "cost": r.cost,
+        "invalid": problem,
+        "expanded": r.expanded,
+        "algorithm": r.algorithm,
+    }
+
+
+def measure(name: str, blocked: np.ndarray, queries: tuple[Query, ...], cc: bool, peers: dict, repeats: int) -> list[dict]:
+    rows = []
+    for q in queries:
+        row = {"map": name, "shape": blocked.shape, "rule": CONVENTIONS[cc], "start": q.start, "goal": q.goal}
+        row["published"] = q.published
+        row["jps"] = ours(blocked, q, cc, "jps", repeats)
+        row["astar"] = ours(blocked, q, cc, "astar", repeats)
+        assert abs(row["jps"]["cost"] - row["astar"]["cost"]) < 1e-9 and not row["jps"]["invalid"], row
+        for pname, peer in peers.items():
+            if pname == "pyastar2d" and not cc:
+                continue  # it cannot forbid corner cutting (peers.py)
+            row[pname] = peer_timing(peer, blocked, q, cc, repeats)
+        same = [p for p in ("tcod", "pyastar2d") if p in row]
+        fastest = min(same, key=lambda p: row[p]["prepared_s"])
+        fastest_once = min(same, key=lambda p: row[p]["oneshot_s"])
+        row["fastest_peer"] = {"prepared": fastest, "oneshot": fastest_once}
+        row["ratio_prepared"] = row[fastest]["prepared_s"] / row["jps"]["prepared_s"]
+        row["ratio_oneshot"] = row[fastest_once]["oneshot_s"] / row["jps"]["oneshot_s"]
+        row["ratio_tcod_prepared"] = row["tcod"]["prepared_s"] / row["jps"]["prepared_s"]
+        row["jps_over_astar_prepared"] = row["astar"]["prepared_s"] / row["jps"]["prepared_s"]
+        rows.append(row)
+        print(line(row), flush=True)
+    return rows
+
+
+def ms(s: float) -> str:
+    return f"{s * 1e3:.3g}"
+
+
+def line(row: dict) -> str:
+    py = row.get("pyastar2d")
+    return (
+        f"| {row['map']} | {row['rule']} | {ms(row['jps']['prepared_s'])} / {ms(row['jps']['oneshot_s'])} "
+        f"| {ms(row['astar']['prepared_s'])} / {ms(row['astar']['oneshot_s'])} "
+        f"| {ms(row['tcod']['prepared_s'])} / {ms(row['tcod']['oneshot_s'])} "
+        f"| {(ms(py['prepared_s']) + ' / ' + ms(py['oneshot_s'])) if py else 'n/a'} "
+        f"| {row['ratio_prepared']:.1f}× ({row['fastest_peer']['prepared']}) "
+        f"| {row['ratio_oneshot']:.1f}× ({row['fastest_peer']['oneshot']}) "
+        f"| {row['jps']['expanded']:,} / {row['astar']['expanded']:,} | {row['jps']['cost']:.2f} |"
+    )
+
+
+HEADER = (
+    "| map | rule | JPS ms (prepared / one-shot) | A* ms | tcod ms | pyastar2d ms "
+    "| fastest peer / JPS, prepared | one-shot | expanded JPS / A* | cost |\n"
+    "|---|---|---|---|---|---|---|---|---|---|"
+)
+
+
+def geomean(values: list[float]) -> float:
+    return math.exp(sum(map(math.log, values)) / len(values)) if values else math.nan
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="1024² at 20 %% and three MovingAI maps")
+    parser.add_argument("--out", type=Path, default=None, help="where to write the JSON and markdown")
+    args = parser.parse_args(argv)
+    cfg = Config(scenarios=5, seed=20240601)
+    if args.quick:
+        cfg = replace(cfg, scenarios=2, movingai_2d=("arena", "room-64-64-8", "Berlin_1_256"))
+    sizes = (1024,) if args.quick else (1024, 2048)
+    densities = (0.2,) if args.quick else (0.2, 0.3)
+    peers: dict[str, Any] = {"tcod": TcodPeer()}
+    try:
+        peers["pyastar2d"] = PyAstar2dPeer()
+    except ImportError as exc:
+        print(f"pyastar2d not installed ({exc}); skipping it", file=sys.stderr)
+    print(HEADER)
+    rows: list[dict] = []
+    for size in sizes:
+        for density in densities:
+            p = random_problem(size, density, 2, cfg.seed)
+            for cc in (False, True):
+                rows += measure(p.name, p.blocked, p.queries, cc, peers, 3 if size <= 1024 else 2)
+    if not args.quick:
+        for density in densities:
+            p = random_problem(4096, density, 2, cfg.seed)
+            for cc in (False, True):
+                rows += measure(p.name, p.blocked, p.queries, cc, peers, 1)
+    movingai = []
+    for p in movingai_problems(cfg, 2):
+        for cc in (False, True):
+            movingai += measure(p.name, p.blocked, p.queries, cc, peers, 3)
+    summary = {}
+    for cc in (False, True):
+        rule = CONVENTIONS[cc]
+        mine = [r for r in movingai if r["rule"] == rule]
+        summary[rule] = {
+            "movingai_geomean_tcod_over_jps_prepared": geomean([r["ratio_tcod_prepared"] for r in mine]),
+            "movingai_geomean_astar_over_jps_prepared": geomean([r["jps_over_astar_prepared"] for r in mine]),
+            "movingai_expanded_jps": sum(r["jps"]["expanded"] for r in mine),
+            "movingai_expanded_astar": sum(r["astar"]["expanded"] for r in mine),
+            "random_min_ratio_prepared": min((r["ratio_prepared"] for r in rows if r["rule"] == rule), default=math.nan),
+            "random_min_ratio_oneshot": min((r["ratio_oneshot"] for r in rows if r["rule"] == rule), default=math.nan),
+        }
+    beats_pyastar = [
+        r["pyastar2d"]["oneshot_s"] / r["jps"]["oneshot_s"] for r in rows + movingai if "pyastar2d" in r
+    ]
+    summary["min_pyastar2d_oneshot_over_jps_oneshot"] = min(beats_pyastar, default=math.nan)
+    meta = {
+        "command": " ".join(["benchmarks/shortest_path.py"] + (argv if argv is not None else sys.argv[1:])),
+        "cpu": cpu_model(),
+        "machine": f"{platform.system()} {platform.machine()}, Python {platform.python_version()}",
+        "core_build": core_build(),
+        "date": time.strftime("%Y-%m-%d %H:%M"),
+    }
+    out = args.out or RESULTS / ("shortest_path-quick" if args.quick else "shortest_path")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    Path(f"{out}.json").write_text(
+        json.dumps({"meta": meta, "summary": summary, "random": rows, "movingai": movingai}, indent=1, default=to_json)
+    )
+    md = [f"# shortest_path benchmark\n\n`{meta['command']}` on {meta['cpu']} ({meta['machine']}), {meta['date']}\n"]
+    md += ["## Random maps\n", HEADER, *map(line, rows), "", "## MovingAI 2D\n", HEADER, *map(line, movingai), ""]
+    md += ["## Summary\n", "```", json.dumps(summary, indent=1), "```", ""]
+    Path(f"{out}.md").write_text("\n".join(md))
+    print(json.dumps(summary, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
