@@ -84,7 +84,11 @@ impl SearchKeywords<'_, '_> {
 }
 
 /// (status, path, cost, expanded, generated, elapsed_s, length, turning_angle_deg, fallback_used, memory_bytes)
-pub(super) fn outcome<'py>(py: Python<'py>, o: SearchOutcome, d: usize) -> PyResult<Bound<'py, PyTuple>> {
+pub(super) fn outcome<'py>(
+    py: Python<'py>,
+    o: SearchOutcome,
+    d: usize,
+) -> PyResult<Bound<'py, PyTuple>> {
     let pts: Vec<[f64; 3]> = o.path.iter().map(|p| p.map(|v| v as f64)).collect();
     let path = rows_array(py, &o.path, d)?;
     (

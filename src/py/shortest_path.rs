@@ -9,10 +9,7 @@ use pyo3::types::PyTuple;
 
 /// (search outcome as `search` returns it, the algorithm that ran, jump points or None)
 fn converted<'py>(py: Python<'py>, r: ShortestPath, d: usize) -> PyResult<Bound<'py, PyTuple>> {
-    let jumps = r
-        .jump_points
-        .map(|j| rows_array(py, &j, d))
-        .transpose()?;
+    let jumps = r.jump_points.map(|j| rows_array(py, &j, d)).transpose()?;
     (outcome(py, r.outcome, d)?, r.algorithm.as_str(), jumps).into_pyobject(py)
 }
 
