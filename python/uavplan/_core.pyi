@@ -25,6 +25,8 @@ __all__ = [
     "search",
     "search_many",
     "segment_clearances",
+    "shortest_path",
+    "shortest_path_many",
     "squared_distance_to_obstacles",
     "turning_angle",
     "validate_fusion_config",
