@@ -1,9 +1,10 @@
 //! Bindings of `shortest_path`: one query, or many in parallel, with the interpreter released.
-use super::convert::{cell, cells, positive_count, rows_array};
+use super::convert::{cell, cells, positive_count, prefixed, rows_array};
 use super::grid::PyOccupancyGrid;
+use super::interrupt::detach;
 use super::search::outcome;
 use crate::search::{Algorithm, PathOptions, RadiusGrid, ShortestPath};
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -31,6 +32,7 @@ fn options(
 #[pyfunction]
 #[pyo3(signature = (grid, start, goal, *, corner_cutting=false, algorithm="auto",
     max_expansions=None, radius=0.0))]
+#[allow(clippy::too_many_arguments)]
 pub fn shortest_path<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
@@ -46,9 +48,9 @@ pub fn shortest_path<'py>(
     let opts = options(algorithm, corner_cutting, max_expansions)?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let out = py.detach(|| {
-        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting)?;
-        pool.with(|ws| rg.shortest_path(&s, &t, &opts, ws))
+    let out = detach(py, |stop| {
+        let rg = RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?;
+        pool.with(|ws| rg.shortest_path(&s, &t, &opts, ws, stop))
     })?;
     converted(py, out, grid.ndim())
 }
@@ -56,6 +58,7 @@ pub fn shortest_path<'py>(
 #[pyfunction]
 #[pyo3(signature = (grid, starts, goals, *, corner_cutting=false, algorithm="auto",
     max_expansions=None, radius=0.0))]
+#[allow(clippy::too_many_arguments)]
 pub fn shortest_path_many<'py>(
     py: Python<'py>,
     grid: &Bound<'py, PyAny>,
@@ -79,24 +82,16 @@ pub fn shortest_path_many<'py>(
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
-    let results = py.detach(|| {
-        RadiusGrid::new(grid, radius, opts.corner_cutting)
-            .map(|rg| rg.shortest_path_many(&queries, &opts, pool))
+    let results = detach(py, |stop| {
+        RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?
+            .shortest_path_many(&queries, &opts, pool, stop)
     })?;
     results
         .into_iter()
         .enumerate()
         .map(|(i, r)| match r {
             Ok(o) => converted(py, o, grid.ndim()),
-            Err(e) => {
-                let err: PyErr = e.into();
-                let msg = format!("query {i}: {}", err.value(py));
-                Err(if err.is_instance_of::<PyIndexError>(py) {
-                    PyIndexError::new_err(msg)
-                } else {
-                    PyValueError::new_err(msg)
-                })
-            }
+            Err(e) => Err(prefixed(py, &format!("query {i}"), e.into())),
         })
         .collect()
 }

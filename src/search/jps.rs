@@ -17,6 +17,7 @@ use super::workspace::{NodeStore, Store, Workspace, NO_PARENT};
 use crate::error::Result;
 use crate::grid::bit_rows::{BitLines, BitTables};
 use crate::grid::OccupancyGrid;
+use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
@@ -59,6 +60,7 @@ pub fn jps(
     goal: &[i64],
     options: &JumpOptions,
     ws: &mut Workspace,
+    stop: &Interrupt,
 ) -> Result<JumpOutcome> {
     let clock = Instant::now();
     if grid.ndim() != 2 {
@@ -82,10 +84,10 @@ pub fn jps(
     };
     let from = (s[0] as isize + 1, s[1] as isize + 1);
     let budget = options.max_expansions.unwrap_or(u64::MAX);
-    let (store, open) = ws.prepare(grid);
+    let (store, open) = ws.prepare(grid)?;
     let mut out = match store {
-        Store::Dense(nodes) => run(&map, from, budget, nodes, open),
-        Store::Bricks(nodes) => run(&map, from, budget, nodes, open),
+        Store::Dense(nodes) => run(&map, from, budget, nodes, open, stop)?,
+        Store::Bricks(nodes) => run(&map, from, budget, nodes, open, stop)?,
     };
     out.outcome.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
@@ -277,7 +279,8 @@ fn run<S: NodeStore>(
     budget: u64,
     nodes: &mut S,
     open: &mut OpenList<OpenEntry>,
-) -> JumpOutcome {
+    stop: &Interrupt,
+) -> Result<JumpOutcome> {
     let q = |(x, y): (isize, isize)| [x as u32, y as u32, 0];
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
@@ -296,6 +299,10 @@ fn run<S: NodeStore>(
         node.closed = true;
         let (g, arrived) = (node.g, node.parent);
         expanded += 1;
+        if expanded % STRIDE == 0 {
+            stop.check()?;
+            nodes.reserve()?;
+        }
         if here == goal_idx {
             status = SearchStatus::Found;
             break;
@@ -332,7 +339,7 @@ fn run<S: NodeStore>(
     } else {
         (Vec::new(), Vec::new(), f64::INFINITY)
     };
-    JumpOutcome {
+    Ok(JumpOutcome {
         outcome: SearchOutcome {
             status,
             path,
@@ -344,7 +351,7 @@ fn run<S: NodeStore>(
             memory_bytes,
         },
         jump_points,
-    }
+    })
 }
 
 /// The jump points from start to goal (unpadded) and the goal's cost. A node records only the
@@ -465,9 +472,9 @@ mod tests {
             let g = free[(ends[1] % free.len() as u64) as usize];
             let mut ws = Workspace::default();
             let o = JumpOptions { corner_cutting: cc, max_expansions: None };
-            let got = jps(&grid, &s, &g, &o, &mut ws).unwrap();
+            let got = jps(&grid, &s, &g, &o, &mut ws, &Interrupt::never()).unwrap();
             let a = SearchOptions { corner_cutting: cc, ..Default::default() };
-            let want = astar(&grid, &s, &g, &a, &mut ws).unwrap();
+            let want = astar(&grid, &s, &g, &a, &mut ws, &Interrupt::never()).unwrap();
             prop_assert_eq!(got.outcome.status, want.status);
             if want.status == SearchStatus::Found {
                 prop_assert!((got.outcome.cost - want.cost).abs() < 1e-9,
@@ -485,14 +492,14 @@ mod tests {
         let grid = OccupancyGrid::empty(&[300, 1]).unwrap();
         let mut ws = Workspace::default();
         let o = JumpOptions::default();
-        let r = jps(&grid, &[299, 0], &[0, 0], &o, &mut ws).unwrap();
+        let r = jps(&grid, &[299, 0], &[0, 0], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!((r.outcome.cost, r.outcome.path.len()), (299.0, 300));
         assert_eq!(r.jump_points, vec![[299, 0, 0], [0, 0, 0]]);
         assert_eq!(r.outcome.expanded, 2);
         let tall = OccupancyGrid::empty(&[1, 200]).unwrap();
-        let r = jps(&tall, &[0, 3], &[0, 199], &o, &mut ws).unwrap();
+        let r = jps(&tall, &[0, 3], &[0, 199], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!(r.outcome.cost, 196.0);
-        let same = jps(&tall, &[0, 3], &[0, 3], &o, &mut ws).unwrap();
+        let same = jps(&tall, &[0, 3], &[0, 3], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!((same.outcome.cost, same.outcome.path.len()), (0.0, 1));
     }
 
@@ -501,18 +508,26 @@ mod tests {
         let mut ws = Workspace::default();
         let g3 = OccupancyGrid::empty(&[3, 3, 3]).unwrap();
         let o = JumpOptions::default();
-        assert!(jps(&g3, &[0, 0, 0], &[1, 1, 1], &o, &mut ws).is_err());
+        assert!(jps(
+            &g3,
+            &[0, 0, 0],
+            &[1, 1, 1],
+            &o,
+            &mut ws,
+            &Interrupt::never()
+        )
+        .is_err());
         let g2 = OccupancyGrid::empty(&[3, 3]).unwrap();
         let zero = JumpOptions {
             max_expansions: Some(0),
             ..o
         };
-        assert!(jps(&g2, &[0, 0], &[1, 1], &zero, &mut ws).is_err());
+        assert!(jps(&g2, &[0, 0], &[1, 1], &zero, &mut ws, &Interrupt::never()).is_err());
         let one = JumpOptions {
             max_expansions: Some(1),
             ..o
         };
-        let r = jps(&g2, &[0, 0], &[2, 1], &one, &mut ws).unwrap();
+        let r = jps(&g2, &[0, 0], &[2, 1], &one, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!(r.outcome.status, SearchStatus::BudgetExhausted);
     }
 }

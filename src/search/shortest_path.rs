@@ -6,6 +6,7 @@ use super::radius::RadiusGrid;
 use super::workspace::{Workspace, WorkspacePool};
 use crate::error::{CoreError, Result};
 use crate::grid::OccupancyGrid;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 use rayon::prelude::*;
 use std::str::FromStr;
@@ -78,6 +79,7 @@ pub fn shortest_path(
     goal: &[i64],
     options: &PathOptions,
     ws: &mut Workspace,
+    stop: &Interrupt,
 ) -> Result<ShortestPath> {
     let algorithm = options.algorithm.resolve(grid);
     if algorithm == Algorithm::Jps {
@@ -85,7 +87,7 @@ pub fn shortest_path(
             corner_cutting: options.corner_cutting,
             max_expansions: options.max_expansions,
         };
-        let out = jps(grid, start, goal, &o, ws)?;
+        let out = jps(grid, start, goal, &o, ws, stop)?;
         return Ok(ShortestPath {
             outcome: out.outcome,
             algorithm,
@@ -98,7 +100,7 @@ pub fn shortest_path(
         ..SearchOptions::default()
     };
     Ok(ShortestPath {
-        outcome: astar(grid, start, goal, &o, ws)?,
+        outcome: astar(grid, start, goal, &o, ws, stop)?,
         algorithm,
         jump_points: None,
     })
@@ -112,23 +114,31 @@ impl RadiusGrid<'_> {
         goal: &[i64],
         options: &PathOptions,
         ws: &mut Workspace,
+        stop: &Interrupt,
     ) -> Result<ShortestPath> {
+        stop.check()?;
         self.check("start", start)?;
         self.check("goal", goal)?;
-        shortest_path(self.planning(), start, goal, options, ws)
+        shortest_path(self.planning(), start, goal, options, ws, stop)
     }
 
-    /// Many queries in parallel on all cores; each result is that query's own `Result`.
+    /// Many queries in parallel on all cores; each result is that query's own `Result`, all of
+    /// them discarded when `stop` interrupts the run.
     pub fn shortest_path_many(
         &self,
         queries: &[(Vec<i64>, Vec<i64>)],
         options: &PathOptions,
         pool: &WorkspacePool,
-    ) -> Vec<Result<ShortestPath>> {
-        queries
-            .par_iter()
-            .map(|(s, g)| pool.with(|ws| self.shortest_path(s, g, options, ws)))
-            .collect()
+        stop: &Interrupt,
+    ) -> Result<Vec<Result<ShortestPath>>> {
+        let results: Vec<_> = stop.join(|| {
+            queries
+                .par_iter()
+                .map(|(s, g)| pool.with(|ws| self.shortest_path(s, g, options, ws, stop)))
+                .collect()
+        });
+        stop.check()?;
+        Ok(results)
     }
 }
 
@@ -146,10 +156,18 @@ mod tests {
             corner_cutting: false,
             max_expansions: None,
         };
-        let r = shortest_path(&g2, &[0, 0], &[4, 2], &o, &mut ws).unwrap();
+        let r = shortest_path(&g2, &[0, 0], &[4, 2], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!(r.algorithm, Algorithm::Jps);
         assert!(r.jump_points.is_some());
-        let r = shortest_path(&g3, &[0, 0, 0], &[2, 2, 1], &o, &mut ws).unwrap();
+        let r = shortest_path(
+            &g3,
+            &[0, 0, 0],
+            &[2, 2, 1],
+            &o,
+            &mut ws,
+            &Interrupt::never(),
+        )
+        .unwrap();
         assert_eq!((r.algorithm, r.jump_points), (Algorithm::Astar, None));
         let e = "dijkstra".parse::<Algorithm>().unwrap_err().to_string();
         assert!(
