@@ -6,6 +6,8 @@ pub mod field;
 pub mod flight;
 pub mod fusion;
 pub mod grid;
+pub mod interrupt;
+pub mod memory;
 pub mod path;
 pub mod rng;
 pub mod sampling;
@@ -17,3 +19,4 @@ pub mod swarm;
 mod py;
 
 pub use error::CoreError;
+pub use interrupt::Interrupt;

@@ -5,12 +5,14 @@ mod flight;
 mod fusion;
 mod geometry;
 mod grid;
+mod interrupt;
 mod path;
 mod search;
+mod shortest_path;
 mod terrain3d;
 
 use crate::error::CoreError;
-use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyKeyboardInterrupt, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 
 impl From<CoreError> for PyErr {
@@ -18,6 +20,8 @@ impl From<CoreError> for PyErr {
         match e {
             CoreError::InvalidArgument(m) => PyValueError::new_err(m),
             CoreError::OutOfBounds(m) => PyIndexError::new_err(m),
+            CoreError::OutOfMemory(_) => PyMemoryError::new_err(e.to_string()),
+            CoreError::Interrupted => PyKeyboardInterrupt::new_err(e.to_string()),
         }
     }
 }
@@ -27,6 +31,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::search_many, m)?)?;
+    m.add_function(wrap_pyfunction!(shortest_path::shortest_path, m)?)?;
+    m.add_function(wrap_pyfunction!(shortest_path::shortest_path_many, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::line_of_sight, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::clearance, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::path_length, m)?)?;
