@@ -15,10 +15,11 @@ def test_plan_prints_the_optimal_cost(capsys):
     cost = astar(maps.load_movingai(MAP), (0, 0), (31, 31)).cost
     assert "status:     found" in out
     assert f"cost:       {cost:.6f}" in out
-    assert "algorithm:  jps" in out
-    assert cli.main(["plan", str(MAP), "--start", "0,0", "--goal", "31,31", "--heuristic", "zero"]) == 0
+    assert "method:     shortest (jps)" in out
+    argv = ["plan", str(MAP), "--start", "0,0", "--goal", "31,31", "--method", "astar", "--heuristic", "zero"]
+    assert cli.main(argv) == 0
     out = capsys.readouterr().out
-    assert "algorithm:  astar" in out and f"cost:       {cost:.6f}" in out
+    assert "method:     astar (astar)" in out and f"cost:       {cost:.6f}" in out
 
 
 def test_plan_reports_no_path_with_exit_code_1(tmp_path, capsys):
@@ -66,3 +67,58 @@ def test_reproduce_without_matplotlib_says_what_to_install(tmp_path, monkeypatch
     assert cli.main(["reproduce", "--tables", "1", "--out", str(tmp_path / "r")]) == 2
     assert "uavplan[reproduce]" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
+
+
+DEPOT = Path(__file__).resolve().parents[1] / "notebooks" / "data" / "ros" / "depot.yaml"
+
+
+def test_plan_flies_a_ros_map_and_writes_a_mission_pymavlink_reads(tmp_path, capsys):
+    mavwp = pytest.importorskip("pymavlink.mavwp")
+    out = tmp_path / "mission.waypoints"
+    argv = ["plan", str(DEPOT), "--start", "30,30", "--goal", "560,270", "--method", "improved_2d", "--radius", "5",
+            "--origin", "47.397742,8.545594,488", "--altitude", "2", "--out", str(out)]
+    assert cli.main(argv) == 0
+    printed = capsys.readouterr().out
+    assert "feasible:   yes" in printed and "duration:" in printed and f"written:    {out}" in printed
+    loader = mavwp.MAVWPLoader()
+    assert loader.load(str(out)) >= 4
+    assert [loader.wp(i).command for i in (0, 1)] == [16, 22] and loader.wp(loader.count() - 1).command == 21
+    plan = tmp_path / "mission.plan"
+    assert cli.main([*argv[:-1], str(plan)]) == 0
+    from uavplan.export import load_qgc_plan
+
+    assert load_qgc_plan(plan).home[:2] == (loader.wp(0).x, loader.wp(0).y)
+
+
+def test_plan_reports_the_limits_a_vehicle_breaks(capsys):
+    argv = ["plan", str(DEPOT), "--start", "30,30", "--goal", "560,270", "--method", "improved_2d", "--radius", "5",
+            "--vehicle", "max_speed=15,max_accel=3,max_climb_rate=3,max_descent_rate=3,min_turn_radius=15,min_speed=8"]
+    assert cli.main(argv) == 3
+    printed = capsys.readouterr().out
+    assert "feasible:   no" in printed and "violation:  sample" in printed
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--out", "m.plan"], "--origin"),
+        (["--origin", "1,2,3", "--out", "m.kml"], "--out"),
+        (["--vehicle", "max_speed=0,max_accel=1,max_climb_rate=1,max_descent_rate=1"], "max_speed"),
+        (["--via", "3,3"], "--via"),
+    ],
+)
+def test_bad_flight_arguments_exit_2(extra, message, capsys):
+    argv = ["plan", str(DEPOT), "--start", "30,30", "--goal", "560,270", *extra]
+    assert cli.main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_a_grid_without_a_frame_needs_a_cell_size(tmp_path, capsys):
+    import numpy as np
+
+    np.save(tmp_path / "g.npy", np.zeros((10, 10), bool))
+    argv = ["plan", str(tmp_path / "g.npy"), "--start", "0,0", "--goal", "9,9", "--vehicle", "max_speed=1,max_accel=1,max_climb_rate=1,max_descent_rate=1"]
+    assert cli.main(argv) == 2 and "--cell-size" in capsys.readouterr().err
+    assert cli.main([*argv, "--cell-size", "2"]) == 0
+    assert "duration:" in capsys.readouterr().out
+

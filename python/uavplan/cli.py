@@ -20,35 +20,142 @@ def _cell(text: str) -> tuple[int, ...]:
     return cell
 
 
-def _load_grid(path: str):
+def _load_map(path: str):
+    """(grid, metric frame or None) of a map file: MovingAI .map/.3dmap, a .npy array (nonzero =
+    blocked), a ROS map_server .yaml or an OctoMap .bt/.ot (those two carry their frame)."""
     from . import maps
 
     p = Path(path)
     if p.suffix == ".npy":
         import numpy as np
 
-        return np.load(p, allow_pickle=False)
-    return maps.load_movingai(p)
+        return np.load(p, allow_pickle=False), None
+    if p.suffix in (".yaml", ".yml"):
+        m = maps.load_ros_map(p)
+        return m.grid, m.frame
+    if p.suffix in (".bt", ".ot"):
+        m = maps.load_octomap(p)
+        return m.grid, m.frame
+    return maps.load_movingai(p), None
+
+
+METHODS = ("shortest", "astar", "traditional_2d", "improved_2d", "plan_3d", "mission_3d")
+OUTPUTS = {".plan": "QGroundControl plan", ".waypoints": "MAVLink QGC WPL 110", ".geojson": "GeoJSON route"}
 
 
 def _plan(args: argparse.Namespace) -> int:
-    from .search import astar, shortest_path
-
-    grid = _load_grid(args.map)
-    if args.heuristic == "octile":
-        # The octile A* path's cost, by the fastest exact search (JPS in 2D).
-        result = shortest_path(grid, args.start, args.goal, corner_cutting=args.corner_cutting)
-    else:
-        result = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting)
-    print(f"algorithm:  {result.algorithm}")
+    grid, frame = _load_map(args.map)
+    result, waypoints, curve = _run_method(args, grid)
+    print(f"method:     {args.method}" + (f" ({result.algorithm})" if hasattr(result, "algorithm") else ""))
     print(f"status:     {result.status}")
     if result.found:
-        print(f"cost:       {result.cost:.6f}")
+        if hasattr(result, "cost"):
+            print(f"cost:       {result.cost:.6f}")
         print(f"length:     {result.length:.6f}")
         print(f"turning:    {result.turning_angle_deg:.1f} deg")
-    print(f"expanded:   {result.expanded}")
+        print(f"clearance:  {result.min_clearance:.4f} cells")
+    if hasattr(result, "expanded"):
+        print(f"expanded:   {result.expanded}")
     print(f"time:       {result.elapsed_s * 1e3:.3f} ms")
-    return 0 if result.found else 1
+    if not result.found:
+        return 1
+    if args.out is not None or args.vehicle is not None:
+        return _fly(args, frame, waypoints, curve)
+    return 0
+
+
+def _run_method(args: argparse.Namespace, grid):
+    """(result, mission waypoints, the path to fly) of ``--method``."""
+    from . import methods
+    from .search import astar, shortest_path
+
+    if args.via and args.method != "mission_3d":
+        raise ValueError("--via: only mission_3d visits waypoints")
+    radius = args.radius
+    if args.method == "shortest":
+        r = shortest_path(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        return r, r.path, r.path
+    if args.method == "astar":
+        r = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting, radius=radius)
+        return r, r.path, r.path
+    if args.method == "traditional_2d":
+        r = methods.traditional_2d(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        return r, r.raw, r.raw
+    if args.method == "improved_2d":
+        r = methods.improved_2d(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        return r, (r.pruned if r.pruned is not None else r.raw), r.path
+    if args.method == "plan_3d":
+        r = methods.plan_3d(grid, args.start, args.goal, radius=radius)
+        return r, r.waypoints, r.path
+    r = methods.mission_3d(grid, [args.start, *args.via, args.goal], radius=radius)
+    return r, r.waypoints, r.path
+
+
+def _fly(args: argparse.Namespace, frame, waypoints, curve) -> int:
+    """The trajectory of ``--vehicle`` along the path and, with ``--out``, the mission file."""
+    from . import export
+    from .experiments.mission import QUADROTOR
+    from .flight import Vehicle, time_parametrize
+    from .geo import GeoFrame
+
+    cell = args.cell_size if args.cell_size is not None else (frame.resolution if frame is not None else None)
+    if cell is None:
+        raise ValueError("--cell-size: this map has no metric frame; give the cell size in metres")
+    vehicle = QUADROTOR if args.vehicle is None else Vehicle(**args.vehicle)
+    vertical = frame.vertical_resolution if frame is not None and args.cell_size is None else None
+    trajectory = time_parametrize(curve, vehicle, cell_size=cell, vertical_cell=vertical)
+    print(f"duration:   {trajectory.duration:.3f} s over {trajectory.length:.3f} m")
+    print(f"feasible:   {'yes' if trajectory.feasible else 'no'}")
+    for v in trajectory.violations[:10]:
+        print(f"violation:  {v}")
+    if len(trajectory.violations) > 10:
+        print(f"violation:  ... {len(trajectory.violations) - 10} more")
+    if args.out is None:
+        return 0 if trajectory.feasible else 3
+    if args.origin is None:
+        raise ValueError("--origin: a mission file needs the map's place on the Earth, LAT,LON,ALT")
+    kind = args.out.suffix
+    if kind not in OUTPUTS:
+        raise ValueError(f"--out: expected a file ending in {', '.join(OUTPUTS)}, got {args.out.name!r}")
+    lat, lon, alt = args.origin
+    if frame is not None and args.cell_size is None:
+        earth = GeoFrame.on_map(frame, lat, lon, alt)
+    else:
+        earth = GeoFrame(lat, lon, alt, cell)
+    altitude = {"altitude": args.altitude} if waypoints.shape[1] == 2 else {}
+    if kind == ".waypoints":
+        export.write_waypoints(waypoints, earth, args.out, takeoff_altitude=args.altitude, end="land", **altitude)
+    elif kind == ".plan":
+        export.write_qgc_plan(waypoints, earth, args.out, cruise_speed=vehicle.max_speed, takeoff_altitude=args.altitude, end="land", **altitude)
+    else:
+        export.write_geojson(trajectory, earth, args.out, altitude=args.altitude if waypoints.shape[1] == 2 else 0.0)
+    print(f"written:    {args.out} ({OUTPUTS[kind]})")
+    return 0 if trajectory.feasible else 3
+
+
+def _floats(count: int):
+    def parse(text: str) -> tuple[float, ...]:
+        try:
+            values = tuple(float(v) for v in text.split(","))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {count} numbers separated by commas, got {text!r}") from None
+        if len(values) != count:
+            raise argparse.ArgumentTypeError(f"expected {count} numbers separated by commas, got {text!r}")
+        return values
+
+    return parse
+
+
+def _vehicle(text: str) -> dict:
+    """``max_speed=5,max_accel=2,...``: the keyword arguments of :class:`uavplan.flight.Vehicle`."""
+    out = {}
+    for part in text.split(","):
+        key, _, value = part.partition("=")
+        try:
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected name=number pairs such as max_speed=5,max_accel=2, got {part!r}") from None
+    return out
 
 
 def _reproduce(args: argparse.Namespace) -> int:
@@ -132,19 +239,42 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="uavplan", description="UAV path planning on occupancy grids.")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    plan = sub.add_parser("plan", help="plan one path on a MovingAI .map/.3dmap or a .npy grid")
-    plan.add_argument("map", help="a MovingAI .map or .3dmap file, or a .npy array (nonzero = blocked)")
+    plan = sub.add_parser(
+        "plan",
+        help="plan one path on a map (MovingAI, .npy, ROS .yaml, OctoMap .bt/.ot); optionally fly it and write a mission file",
+    )
+    plan.add_argument("map", help="a MovingAI .map/.3dmap, a .npy array (nonzero = blocked), a ROS map_server .yaml or an OctoMap .bt/.ot")
     plan.add_argument("--start", type=_cell, required=True, help="start cell, x,y or x,y,z")
     plan.add_argument("--goal", type=_cell, required=True, help="goal cell, x,y or x,y,z")
+    plan.add_argument("--via", type=_cell, action="append", default=[], help="a waypoint between them (mission_3d; repeat)")
+    plan.add_argument(
+        "--method",
+        default="shortest",
+        choices=METHODS,
+        help="shortest (default: uavplan.shortest_path, jump-point search in 2D), astar, the paper's methods 1 "
+        "(traditional_2d, improved_2d) and 3 (plan_3d, mission_3d)",
+    )
+    plan.add_argument("--radius", type=float, default=0.0, help="UAV radius in cells: every returned path keeps it")
     plan.add_argument("--corner-cutting", action="store_true", help="allow diagonal moves past blocked corners")
     plan.add_argument(
         "--heuristic",
         default="octile",
         choices=("octile", "euclidean", "manhattan", "chebyshev", "zero"),
-        help="octile (default: uavplan.shortest_path, jump-point search in 2D), euclidean, chebyshev and zero "
-        "(A*) are admissible and give a shortest path; manhattan overestimates diagonal moves, so its path may be "
-        "longer than the shortest",
+        help="for --method astar: octile, euclidean, chebyshev and zero are admissible and give a shortest path; "
+        "manhattan overestimates diagonal moves, so its path may be longer than the shortest",
     )
+    plan.add_argument(
+        "--vehicle",
+        type=_vehicle,
+        default=None,
+        help="fly the path: uavplan.flight.Vehicle limits as max_speed=5,max_accel=2,max_climb_rate=2,max_descent_rate=1[,...] "
+        "(default with --out: a small quadrotor); prints the trajectory's duration and every limit it breaks "
+        "(exit code 3 when it breaks one)",
+    )
+    plan.add_argument("--cell-size", type=float, default=None, help="metres per cell (default: the map's own resolution)")
+    plan.add_argument("--origin", type=_floats(3), default=None, help="LAT,LON,ALT of the map frame's origin (cell 0,0 without a frame)")
+    plan.add_argument("--altitude", type=float, default=10.0, help="metres above home for a 2D path and the takeoff (default 10)")
+    plan.add_argument("--out", type=Path, default=None, help="write the mission: .plan (QGroundControl), .waypoints (QGC WPL 110) or .geojson")
     plan.set_defaults(run=_plan)
 
     rep = sub.add_parser("reproduce", help="reproduce the paper's tables as markdown, CSV and PNG figures")

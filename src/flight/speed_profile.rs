@@ -14,6 +14,7 @@
 //! under the point limits, which gives the largest speed at every point (hence the shortest time)
 //! that any profile of this piecewise model can reach.
 use crate::error::Result;
+use crate::interrupt::Interrupt;
 use crate::invalid;
 
 /// A vehicle's limits (SI units). `max_lateral_accel` defaults to `max_accel`; `min_turn_radius`
@@ -133,6 +134,7 @@ pub fn time_parametrize(
     start_speed: f64,
     end_speed: f64,
     max_step: f64,
+    stop: &Interrupt,
 ) -> Result<Profile> {
     limits.validate()?;
     for (what, v) in [("start_speed", start_speed), ("end_speed", end_speed)] {
@@ -154,6 +156,7 @@ pub fn time_parametrize(
     let mut position = Vec::new();
     let mut kappa = Vec::new();
     for i in 0..path.len() {
+        stop.tick(i as u64)?;
         let k = curvature[i];
         if let Some(r) = limits.min_turn_radius {
             if k * r > 1.0 + TOLERANCE {
@@ -219,10 +222,12 @@ pub fn time_parametrize(
     speed[0] = speed[0].min(start_speed);
     speed[n - 1] = speed[n - 1].min(end_speed);
     let a = limits.max_accel;
+    stop.check()?;
     for i in 0..n - 1 {
         let h = dist(position[i], position[i + 1]);
         speed[i + 1] = speed[i + 1].min((speed[i] * speed[i] + 2.0 * a * h).sqrt());
     }
+    stop.check()?;
     for i in (0..n - 1).rev() {
         let h = dist(position[i], position[i + 1]);
         speed[i] = speed[i].min((speed[i + 1] * speed[i + 1] + 2.0 * a * h).sqrt());
@@ -505,6 +510,10 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
 mod tests {
     use super::*;
 
+    fn profile(p: &[[f64; 3]], l: &Limits, v0: f64, v1: f64, step: f64) -> Result<Profile> {
+        time_parametrize(p, l, v0, v1, step, &Interrupt::never())
+    }
+
     fn quad() -> Limits {
         Limits {
             max_speed: 10.0,
@@ -520,12 +529,12 @@ mod tests {
     #[test]
     fn a_straight_line_is_a_trapezoid() {
         // 100 m at a = 2, v = 10: 25 m to reach 10 m/s (5 s), 50 m cruising (5 s), 25 m braking.
-        let p = time_parametrize(&[[0.0; 3], [100.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.5).unwrap();
+        let p = profile(&[[0.0; 3], [100.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.5).unwrap();
         let duration = *p.t.last().unwrap();
         assert!((duration - 15.0).abs() < 1e-9, "{duration}");
         assert!(p.violations.is_empty());
         // Too short to cruise: 16 m is a triangle, peak sqrt(2 a 8) = sqrt 32, time 2 sqrt(32)/2.
-        let p = time_parametrize(&[[0.0; 3], [16.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.25).unwrap();
+        let p = profile(&[[0.0; 3], [16.0, 0.0, 0.0]], &quad(), 0.0, 0.0, 0.25).unwrap();
         let peak = p.speed.iter().cloned().fold(0.0, f64::max);
         assert!((peak - 32f64.sqrt()).abs() < 1e-9);
         assert!((p.t.last().unwrap() - 32f64.sqrt()).abs() < 1e-9);
@@ -540,7 +549,7 @@ mod tests {
                 [20.0 * a.cos(), 20.0 * a.sin(), 0.0]
             })
             .collect();
-        let p = time_parametrize(&pts, &quad(), 40f64.sqrt(), 40f64.sqrt(), 1.0).unwrap();
+        let p = profile(&pts, &quad(), 40f64.sqrt(), 40f64.sqrt(), 1.0).unwrap();
         for &v in &p.speed {
             assert!((v - 40f64.sqrt()).abs() < 1e-6, "{v}");
         }
@@ -549,7 +558,7 @@ mod tests {
     #[test]
     fn a_right_angle_is_a_stop_and_a_fixed_wing_cannot_fly_it() {
         let pts = [[0.0; 3], [10.0, 0.0, 0.0], [10.0, 10.0, 0.0]];
-        let p = time_parametrize(&pts, &quad(), 0.0, 0.0, 1.0).unwrap();
+        let p = profile(&pts, &quad(), 0.0, 0.0, 1.0).unwrap();
         let corner = p.position.iter().position(|q| *q == pts[1]).unwrap();
         assert_eq!(p.speed[corner], 0.0);
         let plane = Limits {
@@ -557,7 +566,7 @@ mod tests {
             min_turn_radius: Some(5.0),
             ..quad()
         };
-        let p = time_parametrize(&pts, &plane, 3.0, 3.0, 1.0).unwrap();
+        let p = profile(&pts, &plane, 3.0, 3.0, 1.0).unwrap();
         assert!(p.violations.iter().any(|v| v.kind == LimitKind::TurnRadius));
         assert!(p.violations.iter().any(|v| v.kind == LimitKind::MinSpeed));
     }
@@ -565,7 +574,7 @@ mod tests {
     #[test]
     fn climbing_is_limited_by_the_climb_rate() {
         // Slope 1 (45 degrees): vertical speed v / sqrt 2 <= 3, so v <= 3 sqrt 2.
-        let p = time_parametrize(&[[0.0; 3], [100.0, 0.0, 100.0]], &quad(), 0.0, 0.0, 1.0).unwrap();
+        let p = profile(&[[0.0; 3], [100.0, 0.0, 100.0]], &quad(), 0.0, 0.0, 1.0).unwrap();
         let peak = p.speed.iter().cloned().fold(0.0, f64::max);
         assert!((peak - 3.0 * 2f64.sqrt()).abs() < 1e-9);
         let v = check(&p.position, Some(&p.t), &quad()).unwrap();
@@ -578,9 +587,9 @@ mod tests {
             max_accel: -1.0,
             ..quad()
         };
-        let e = time_parametrize(&[[0.0; 3], [1.0, 0.0, 0.0]], &bad, 0.0, 0.0, 1.0).unwrap_err();
+        let e = profile(&[[0.0; 3], [1.0, 0.0, 0.0]], &bad, 0.0, 0.0, 1.0).unwrap_err();
         assert!(e.to_string().starts_with("max_accel"));
-        let e = time_parametrize(&[[0.0; 3], [0.0; 3]], &quad(), 0.0, 0.0, 1.0).unwrap_err();
+        let e = profile(&[[0.0; 3], [0.0; 3]], &quad(), 0.0, 0.0, 1.0).unwrap_err();
         assert!(e.to_string().starts_with("path"));
     }
 }

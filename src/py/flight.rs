@@ -1,5 +1,6 @@
 //! Bindings of the speed profile and the limit check (`uavplan.flight` wraps these).
 use super::convert::{path_points, rows_array};
+use super::interrupt::detach;
 use crate::flight::{self, Limits, Violation};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -41,7 +42,9 @@ pub fn time_parametrize<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let (pts, _) = path_points("path", &path)?;
     let lim = limits(vehicle);
-    let p = py.detach(|| flight::time_parametrize(&pts, &lim, start_speed, end_speed, max_step))?;
+    let p = detach(py, |stop| {
+        flight::time_parametrize(&pts, &lim, start_speed, end_speed, max_step, stop)
+    })?;
     (
         PyArray1::from_vec(py, p.t),
         rows_array(py, &p.position, 3)?,
@@ -67,6 +70,6 @@ pub fn check_limits(
     let (pts, _) = path_points("path", &path)?;
     let times: Option<Vec<f64>> = t.map(|t| t.as_array().to_vec());
     let lim = limits(vehicle);
-    let v = py.detach(|| flight::check(&pts, times.as_deref(), &lim))?;
+    let v = detach(py, |_| flight::check(&pts, times.as_deref(), &lim))?;
     Ok(violations(&v))
 }
