@@ -210,7 +210,7 @@ def aco(
     str, npt.NDArray[np.int64], float, tuple[int, int, int, int, int], tuple[int, int, int], float, int, int, str
 ]: ...
 # (status, points, joints, controls, durations, rounds, inserted, collision_free, length,
-#  max_chord_deviation)
+#  max_chord_deviation, max_curvature)
 def bezier(
     grid: _ArrayLike,
     waypoints: npt.NDArray[np.float64],
@@ -220,7 +220,7 @@ def bezier(
     corner_cutting: bool = False,
     max_rounds: int = 30,
     radius: float = 0.0,
-) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float, float]: ...
+) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, bool, float, float, float]: ...
 
 # Flight (uavplan.flight wraps these). vehicle = (max_speed, max_accel, max_climb_rate,
 # max_descent_rate, max_lateral_accel | None, min_turn_radius | None, min_speed); violations are

@@ -36,9 +36,9 @@ class SmoothResult:
     consecutive pair of ``points`` passes the call's test (:func:`uavplan.line_of_sight` with its
     corner rule, or with ``radius`` the exact clearance plus that chord's deviation bound); it is true unless ``fallback`` is set and the waypoint polyline itself
     collides. ``repairs`` counts the refits. ``length`` is the polyline length of ``points``.
-    ``max_curvature`` (1/cells) is the largest analytic curvature ``|P' x P''| / |P'|^3`` at the
-    samples of curved segments; it is ``inf`` when a sharp corner turns, or when a fallback
-    polyline does. ``max_chord_deviation`` (cells) bounds how far the continuous curve strays
+    ``max_curvature`` (1/cells) is the largest analytic curvature ``|P' x P''| / |P'|^3`` of the
+    continuous curve, maximised over each curved segment (not only at the samples); it is
+    ``inf`` when a sharp corner turns, or when a fallback polyline does. ``max_chord_deviation`` (cells) bounds how far the continuous curve strays
     from the polyline through ``points``: the collision check covers that polyline, so the
     curve's clearance is at least the polyline's minus this bound (0 for a fallback).
     """

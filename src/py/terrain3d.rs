@@ -204,7 +204,7 @@ pub fn aco<'py>(
 
 /// Piecewise Bezier smoothing of (N, d) float64 waypoints. Returns (status, points (M, d),
 /// joints (J, d), controls (P, degree + 1, d), durations (P,), rounds, inserted,
-/// collision_free, length, max_chord_deviation).
+/// collision_free, length, max_chord_deviation, max_curvature).
 #[pyfunction]
 #[pyo3(signature = (grid, waypoints, *, degree=3, spacing=0.5, corner_cutting=false, max_rounds=30,
     radius=0.0))]
@@ -254,6 +254,7 @@ pub fn bezier<'py>(
         o.collision_free,
         o.length,
         o.max_chord_deviation,
+        o.max_curvature,
     )
         .into_pyobject(py)
 }

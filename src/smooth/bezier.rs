@@ -26,12 +26,13 @@
 //!   joint (tangent along the chord), and refit; a piece whose tensions reach zero is its
 //!   straight chord. After `max_rounds` refits a curve that still collides is abandoned and the
 //!   waypoint polyline returned with status `Polyline`.
+use super::curvature::max_over_piece;
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
 use crate::interrupt::Interrupt;
 use crate::invalid;
-use crate::path::metrics::path_length;
+use crate::path::metrics::{path_length, turning_angle_deg};
 use crate::path::prune_floyd::checked_path;
 use nalgebra::Vector3;
 
@@ -113,6 +114,30 @@ pub struct BezierPath {
     /// n(n-1) max|Δ²P| / (8 m^2) over the pieces (module documentation); 0 for a single point
     /// and the `Polyline` fallback, whose curve is `points` itself.
     pub max_chord_deviation: f64,
+    /// Largest curvature (1 / cells) of the continuous curve, over every piece's whole
+    /// parameter interval (`curvature::max_over_piece`); infinite for a `Polyline` fallback that
+    /// turns, 0 for a single point.
+    pub max_curvature: f64,
+}
+
+/// Curvature |P' x P''| / |P'|^3 of the Bezier piece `ctrl` at u, from its hodographs
+/// (n ΔP and n (n - 1) Δ²P in Bernstein form); None where the speed vanishes.
+fn piece_curvature(ctrl: &[[f64; 3]], u: f64) -> Option<f64> {
+    let n = ctrl.len() - 1;
+    if n < 2 {
+        return Some(0.0);
+    }
+    let diff = |c: &[[f64; 3]]| -> Vec<[f64; 3]> {
+        c.windows(2)
+            .map(|w| std::array::from_fn(|k| w[1][k] - w[0][k]))
+            .collect()
+    };
+    let (d1, d2) = (diff(ctrl), diff(&diff(ctrl)));
+    let v = Vector3::from(evaluate(&d1, u)) * n as f64;
+    let a = Vector3::from(evaluate(&d2, u)) * (n * (n - 1)) as f64;
+    let speed = v.norm();
+    let k = v.cross(&a).norm() / (speed * speed * speed);
+    (speed > 0.0 && k.is_finite()).then_some(k)
 }
 
 /// The Bernstein polynomial B_{i,n}(u) = C(n, i) u^i (1 - u)^(n - i).
@@ -308,6 +333,7 @@ pub fn bezier(
             inserted: 0,
             length: 0.0,
             max_chord_deviation: 0.0,
+            max_curvature: 0.0,
         });
     }
     check_spacing(opts.spacing, path_length(&joints), joints.len())?;
@@ -327,6 +353,10 @@ pub fn bezier(
             .collect();
         stop.check()?;
         if !bad.contains(&true) {
+            let max_curvature = controls
+                .iter()
+                .map(|c| max_over_piece(|u| piece_curvature(c, u)))
+                .fold(0.0, f64::max);
             let mut points = samples[0].clone();
             for s in &samples[1..] {
                 points.extend_from_slice(&s[1..]);
@@ -346,6 +376,7 @@ pub fn bezier(
                 inserted,
                 collision_free: true,
                 max_chord_deviation: deviations.into_iter().fold(0.0, f64::max),
+                max_curvature,
             });
         }
         if round == opts.max_rounds {
@@ -390,6 +421,7 @@ pub fn bezier(
             (joints, tension, halvings) = (j2, t2, h2);
         }
     }
+    let turns = turning_angle_deg(&polyline) > 0.0;
     Ok(BezierPath {
         status: BezierStatus::Polyline,
         collision_free: clear(grid, &polyline, test, 0.0),
@@ -401,6 +433,7 @@ pub fn bezier(
         rounds: opts.max_rounds,
         inserted,
         max_chord_deviation: 0.0,
+        max_curvature: if turns { f64::INFINITY } else { 0.0 },
     })
 }
 

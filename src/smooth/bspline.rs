@@ -30,9 +30,11 @@
 //!   the responsible corners, then those corners are made sharp, refitting each time, up to
 //!   `max_repairs` refits; if it still collides, the waypoint polyline itself is returned with
 //!   `fallback = true`.
-//! - `max_curvature` is analytic, |P' x P''| / |P'|^3 from the segment's derivatives, at the
-//!   samples of curved segments; samples where the speed vanishes are skipped. A sharp corner
+//! - `max_curvature` is analytic, |P' x P''| / |P'|^3 from the segment's derivatives, maximised
+//!   over each curved segment's whole parameter interval (`curvature::max_over_piece`), not
+//!   only at its samples; points where the speed vanishes are skipped. A sharp corner
 //!   that turns, or a fallback polyline that turns, gives infinity.
+use super::curvature::max_over_piece;
 use super::repair::{straight_leg, Control, ControlPolygon};
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
@@ -90,7 +92,7 @@ pub struct Smoothed {
     pub fallback: bool,
     /// Euclidean length of `points`.
     pub length: f64,
-    /// Largest curvature at the samples (1 / cells).
+    /// Largest curvature of the continuous curve (1 / cells).
     pub max_curvature: f64,
     /// Upper bound (cells) on the distance from the continuous curve to `points`: the largest
     /// h^2/8 max|C''| over the chords (module documentation); 0 for a straight curve, a
@@ -306,8 +308,8 @@ impl Segment {
 }
 
 /// The sampled curve: its points, for each chord (consecutive pair) the range of segments it
-/// belongs to and the bound on the curve's distance from it, the largest curvature at the
-/// samples of curved segments, and the largest of those bounds.
+/// belongs to and the bound on the curve's distance from it, the largest curvature of the
+/// curved segments, and the largest of those bounds.
 struct Curve {
     points: Vec<[f64; 3]>,
     chords: Vec<(usize, usize)>,
@@ -345,10 +347,8 @@ impl Curve {
                         c.deviations.push(dev);
                         c.max_deviation = c.max_deviation.max(dev);
                     }
-                    if let Some(kappa) = seg.curvature(t) {
-                        c.max_curvature = c.max_curvature.max(kappa);
-                    }
                 }
+                c.max_curvature = c.max_curvature.max(max_over_piece(|t| seg.curvature(t)));
                 k += 1;
                 continue;
             };

@@ -1,6 +1,7 @@
 //! Smoothing: waypoint polyline to flyable curve, collision-checked and repaired.
 pub mod bezier;
 pub mod bspline;
+pub mod curvature;
 mod repair;
 
 pub use bspline::{bspline, BsplineOptions, Smoothed};

@@ -465,7 +465,9 @@ class BezierResult:
     the samples and the segments between them are checked, not the curve itself, which lies
     within ``max_chord_deviation`` (cells) of those segments; with ``radius > 0`` it tells
     whether each of those segments keeps ``radius`` plus its piece's deviation bound, which
-    makes the curve itself keep ``radius``."""
+    makes the curve itself keep ``radius``. ``max_curvature`` (1/cells): the largest curvature
+    of the continuous curve over every piece (not only at the samples), infinite for a
+    fallback polyline that turns."""
 
     outcome: str
     points: np.ndarray = field(repr=False)
@@ -477,6 +479,7 @@ class BezierResult:
     collision_free: bool
     length: float
     max_chord_deviation: float
+    max_curvature: float
 
     @property
     def turning_angle_deg(self) -> float:
@@ -524,9 +527,10 @@ def bezier(
         max_rounds=integer("max_rounds", max_rounds, 0),
         radius=real("radius", radius),
     )
-    outcome, points, joints, controls, durations, rounds, inserted, clear, length, deviation = raw
+    outcome, points, joints, controls, durations, rounds, inserted, clear, length, deviation, curvature = raw
     return BezierResult(
-        outcome, frozen(points), frozen(joints), frozen(controls), frozen(durations), rounds, inserted, clear, length, deviation
+        outcome, frozen(points), frozen(joints), frozen(controls), frozen(durations), rounds, inserted, clear, length, deviation,
+        curvature,
     )
 
 
