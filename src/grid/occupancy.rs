@@ -24,44 +24,30 @@ pub struct OccupancyGrid {
 impl OccupancyGrid {
     /// Builds a grid from its shape and the blocked flags in row-major order of `[x, y(, z)]`.
     pub fn from_blocked<I: IntoIterator<Item = bool>>(shape: &[usize], blocked: I) -> Result<Self> {
-        let mut grid = Self::empty(shape)?;
-        let [nx, ny, nz] = grid.dims;
         let mut it = blocked.into_iter();
-        let mut count = 0usize;
-        for x in 0..nx {
-            for y in 0..ny {
-                let row = grid.index([x, y, 0]);
-                for z in 0..nz {
-                    let b = it
-                        .next()
-                        .ok_or_else(|| invalid!("grid: fewer cells than its shape {shape:?}"))?;
-                    grid.cells[row + z] = b as u8;
-                    count += b as usize;
+        let mut short = false;
+        let grid = Self::from_lines(shape, |_, line| {
+            for c in line {
+                match it.next() {
+                    Some(b) => *c = u8::from(b),
+                    None => short = true,
                 }
             }
+        })?;
+        if short {
+            return Err(invalid!("grid: fewer cells than its shape {shape:?}"));
         }
         if it.next().is_some() {
             return Err(invalid!("grid: more cells than its shape {shape:?}"));
         }
-        grid.blocked = count;
         Ok(grid)
     }
 
-    /// A grid of the given shape with every cell free.
-    pub fn empty(shape: &[usize]) -> Result<Self> {
-        if shape.len() != 2 && shape.len() != 3 {
-            return Err(invalid!(
-                "grid: must be 2D [x, y] or 3D [x, y, z], got {} dimensions",
-                shape.len()
-            ));
-        }
-        if shape.contains(&0) {
-            return Err(invalid!(
-                "grid: every axis must have at least one cell, got shape {shape:?}"
-            ));
-        }
-        let ndim = shape.len();
-        let dims = [shape[0], shape[1], if ndim == 3 { shape[2] } else { 1 }];
+    /// Builds a grid line by line along its last axis: `fill(i, line)` writes the `i`-th line
+    /// (row-major order of the other axes) nonzero where blocked. The storage is written once,
+    /// front to back, and each line is normalised to 0/1 and counted while it is in cache.
+    pub fn from_lines(shape: &[usize], mut fill: impl FnMut(usize, &mut [u8])) -> Result<Self> {
+        let (ndim, dims) = check_shape(shape)?;
         let pad = [1, 1, usize::from(ndim == 3)];
         let padded = [dims[0] + 2, dims[1] + 2, dims[2] + 2 * pad[2]];
         let total = padded
@@ -69,23 +55,49 @@ impl OccupancyGrid {
             .try_fold(1usize, |acc, &n| acc.checked_mul(n))
             .filter(|&n| n < u32::MAX as usize)
             .ok_or_else(|| invalid!("grid: shape {shape:?} has too many cells (limit 2^32)"))?;
-        let mut grid = Self {
+        // Padded storage is a sequence of stored lines of `len` cells (y in 2D, z in 3D), each
+        // interior one holding a logical line of `n` cells after `before` border cells.
+        let (len, n, before) = if ndim == 2 {
+            (padded[1], dims[1], 1)
+        } else {
+            (padded[2], dims[2], 1)
+        };
+        // Zeroed memory comes from the system untouched, so each page is written once here.
+        let mut cells = vec![0u8; total];
+        let mut blocked = 0usize;
+        let mut i = 0usize;
+        for (k, stored) in cells.chunks_exact_mut(len).enumerate() {
+            let (a, b) = if ndim == 2 {
+                (k, 1)
+            } else {
+                (k / padded[1], k % padded[1])
+            };
+            if !(1..=dims[0]).contains(&a) || !(1..=dims[1]).contains(&b) {
+                stored.fill(1);
+                continue;
+            }
+            stored[..before].fill(1);
+            stored[before + n..].fill(1);
+            let line = &mut stored[before..before + n];
+            fill(i, line);
+            i += 1;
+            blocked += normalise(line);
+        }
+        Ok(Self {
             ndim,
             dims,
             pad,
             padded,
-            cells: vec![1; total],
-            blocked: 0,
+            cells,
+            blocked,
             counts: OnceLock::new(),
             move_bits: Default::default(),
-        };
-        for x in 0..dims[0] {
-            for y in 0..dims[1] {
-                let row = grid.index([x, y, 0]);
-                grid.cells[row..row + dims[2]].fill(0);
-            }
-        }
-        Ok(grid)
+        })
+    }
+
+    /// A grid of the given shape with every cell free.
+    pub fn empty(shape: &[usize]) -> Result<Self> {
+        Self::from_lines(shape, |_, line| line.fill(0))
     }
 
     pub fn ndim(&self) -> usize {
@@ -223,6 +235,39 @@ impl OccupancyGrid {
         }
         Ok(q)
     }
+}
+
+/// The number of axes and the logical shape (`[nx, ny, 1]` in 2D) of a valid grid shape.
+fn check_shape(shape: &[usize]) -> Result<(usize, [usize; 3])> {
+    if shape.len() != 2 && shape.len() != 3 {
+        return Err(invalid!(
+            "grid: must be 2D [x, y] or 3D [x, y, z], got {} dimensions",
+            shape.len()
+        ));
+    }
+    if shape.contains(&0) {
+        return Err(invalid!(
+            "grid: every axis must have at least one cell, got shape {shape:?}"
+        ));
+    }
+    let third = if shape.len() == 3 { shape[2] } else { 1 };
+    Ok((shape.len(), [shape[0], shape[1], third]))
+}
+
+/// Maps every nonzero cell of `line` to 1 and returns how many there are.
+#[inline]
+fn normalise(line: &mut [u8]) -> usize {
+    let mut count = 0u32;
+    let mut total = 0usize;
+    for chunk in line.chunks_mut(1 << 16) {
+        for c in chunk.iter_mut() {
+            *c = u8::from(*c != 0);
+            count += u32::from(*c);
+        }
+        total += count as usize;
+        count = 0;
+    }
+    total
 }
 
 /// The error for `p` (named `what`) outside the inclusive `ranges`: the first offending axis with

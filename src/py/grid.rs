@@ -124,9 +124,11 @@ impl Reading {
 }
 
 /// A NumPy element type read straight from the array's memory.
-trait Value: numpy::Element + Copy {
+trait Value: numpy::Element + Copy + Sync {
     /// Whether the cell is blocked; None for a NaN that `unknown` does not decide.
     fn blocked(self, r: &Reading) -> Option<bool>;
+    /// Read without threshold or unknown: 1 for nonzero, and whether the value is NaN.
+    fn plain(self) -> (u8, bool);
 }
 
 macro_rules! integer_value {
@@ -141,10 +143,27 @@ macro_rules! integer_value {
                     (_, None) => Some(v != 0),
                 }
             }
+
+            #[inline]
+            fn plain(self) -> (u8, bool) {
+                (u8::from(self != 0 as $t), false)
+            }
         }
     )*};
 }
-integer_value!(bool, u8, i8, i16, i32, i64, u16, u32, u64);
+integer_value!(u8, i8, i16, i32, i64, u16, u32, u64);
+
+impl Value for bool {
+    #[inline]
+    fn blocked(self, r: &Reading) -> Option<bool> {
+        (self as u8).blocked(r)
+    }
+
+    #[inline]
+    fn plain(self) -> (u8, bool) {
+        (u8::from(self), false)
+    }
+}
 
 macro_rules! float_value {
     ($($t:ty),*) => {$(
@@ -159,28 +178,19 @@ macro_rules! float_value {
                     (_, None) => Some(self != 0.0),
                 }
             }
+
+            #[inline]
+            fn plain(self) -> (u8, bool) {
+                (u8::from(self != 0.0), self.is_nan())
+            }
         }
     )*};
 }
 float_value!(f32, f64);
 
-/// The grid of a native-byte-order bool/integer/float array, in one pass over its memory (bool
-/// and uint8 without a threshold copy their flags; float16 and long double go through float64).
+/// The grid of a native-byte-order bool/integer/float array (float16 and long double go through
+/// float64).
 fn blocked_cells(arr: &Bound<'_, PyAny>, r: &Reading) -> PyResult<OccupancyGrid> {
-    if r.threshold.is_none() {
-        if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, bool>>() {
-            return Ok(OccupancyGrid::from_blocked(
-                a.shape(),
-                a.as_array().iter().copied(),
-            )?);
-        }
-        if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, u8>>() {
-            return Ok(OccupancyGrid::from_blocked(
-                a.shape(),
-                a.as_array().iter().map(|&v| v != 0),
-            )?);
-        }
-    }
     macro_rules! read_as {
         ($($t:ty),*) => {$(
             if let Ok(a) = arr.extract::<PyReadonlyArrayDyn<'_, $t>>() {
@@ -193,23 +203,37 @@ fn blocked_cells(arr: &Bound<'_, PyAny>, r: &Reading) -> PyResult<OccupancyGrid>
     read(&wide.extract::<PyReadonlyArrayDyn<'_, f64>>()?, r)
 }
 
+/// Reads the array line by line along its last axis straight into the grid's storage (a
+/// contiguous line in one tight loop, any other through its strides), with the interpreter
+/// released.
 fn read<T: Value>(a: &PyReadonlyArrayDyn<'_, T>, r: &Reading) -> PyResult<OccupancyGrid> {
     let view = a.as_array();
-    let (mut nan_count, mut first_nan) = (0usize, 0usize);
-    let flags = view.iter().enumerate().map(|(i, &v)| {
-        v.blocked(r).unwrap_or_else(|| {
-            if nan_count == 0 {
-                first_nan = i;
+    let shape = view.shape().to_vec();
+    let (grid, nan) = a.py().detach(|| {
+        let mut lanes = view.rows().into_iter();
+        // (count, line, position in the line) of the NaN cells `unknown` does not decide.
+        let mut nan = (0usize, 0usize, 0usize);
+        let grid = OccupancyGrid::from_lines(&shape, |i, out| {
+            let Some(lane) = lanes.next() else { return };
+            let found = match lane.as_slice() {
+                Some(src) => fill_line(src.iter().copied(), out, r),
+                None => fill_line(lane.iter().copied(), out, r),
+            };
+            if let Some((count, first)) = found {
+                if nan.0 == 0 {
+                    (nan.1, nan.2) = (i, first);
+                }
+                nan.0 += count;
             }
-            nan_count += 1;
-            true
-        })
+        });
+        (grid, nan)
     });
-    let grid = OccupancyGrid::from_blocked(view.shape(), flags)?;
+    let grid = grid?;
+    let (nan_count, line, first) = nan;
     if nan_count > 0 {
-        let mut at = Vec::with_capacity(view.ndim());
-        let mut rest = first_nan;
-        for &n in view.shape().iter().rev() {
+        let mut at = vec![first];
+        let mut rest = line;
+        for &n in shape[..shape.len() - 1].iter().rev() {
             at.push(rest % n);
             rest /= n;
         }
@@ -220,6 +244,36 @@ fn read<T: Value>(a: &PyReadonlyArrayDyn<'_, T>, r: &Reading) -> PyResult<Occupa
         )));
     }
     Ok(grid)
+}
+
+/// Writes one line of values into `out` (nonzero = blocked); the count of NaN cells that
+/// `unknown` does not decide and the position of the first, if any (they are written blocked).
+#[inline]
+fn fill_line<T: Value>(
+    values: impl Iterator<Item = T> + Clone,
+    out: &mut [u8],
+    r: &Reading,
+) -> Option<(usize, usize)> {
+    let mut nan = false;
+    if r.threshold.is_none() && r.unknown.is_none() {
+        for (o, v) in out.iter_mut().zip(values.clone()) {
+            let (b, n) = v.plain();
+            *o = b;
+            nan |= n;
+        }
+    } else {
+        for (o, v) in out.iter_mut().zip(values.clone()) {
+            let b = v.blocked(r);
+            *o = u8::from(b.unwrap_or(true));
+            nan |= b.is_none();
+        }
+    }
+    if !nan {
+        return None;
+    }
+    let mut undecided = values.enumerate().filter(|(_, v)| v.blocked(r).is_none());
+    let first = undecided.next().map_or(0, |(i, _)| i);
+    Some((1 + undecided.count(), first))
 }
 
 #[pymethods]
