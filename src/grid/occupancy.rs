@@ -18,7 +18,6 @@ pub struct OccupancyGrid {
     cells: Vec<u8>,
     blocked: usize,
     counts: OnceLock<ObstacleCounts>,
-    move_bits: [OnceLock<Vec<u8>>; 2],
 }
 
 impl OccupancyGrid {
@@ -91,7 +90,6 @@ impl OccupancyGrid {
             cells,
             blocked,
             counts: OnceLock::new(),
-            move_bits: Default::default(),
         })
     }
 
@@ -124,12 +122,6 @@ impl OccupancyGrid {
     /// Summed-area table of blocked cells (2D only), built on first use and kept with the grid.
     pub fn obstacle_counts(&self) -> Option<&ObstacleCounts> {
         (self.ndim == 2).then(|| self.counts.get_or_init(|| ObstacleCounts::build(self)))
-    }
-
-    /// Per-cell bit sets of legal 2D moves, built once by `build` for each corner rule and kept
-    /// with the grid (the search reads one byte per expansion instead of up to 16 cells).
-    pub fn move_bits(&self, corner_cutting: bool, build: impl FnOnce(&Self) -> Vec<u8>) -> &[u8] {
-        self.move_bits[usize::from(corner_cutting)].get_or_init(|| build(self))
     }
 
     /// Padding added before each axis (1 on x and y, 1 on z for 3D grids).

@@ -370,7 +370,7 @@ pub fn fusion_run<'py>(
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let (plan, outcomes) = py
         .detach(|| {
-            let plan = pool.with(|ws| plan_global(grid, &s, &t, &cfg, ws))?;
+            let plan = pool.with(grid, |ws| plan_global(grid, &s, &t, &cfg, ws))?;
             let outcomes = simulate_many(grid, &plan, &scenarios, &cfg);
             Ok::<_, CoreError>((plan, outcomes))
         })

@@ -145,7 +145,7 @@ pub fn search<'py>(
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let out = py.detach(|| {
         let rg = RadiusGrid::new(grid, radius, opts.corner_cutting)?;
-        pool.with(|ws| rg.astar(&s, &t, &opts, ws))
+        pool.with(grid, |ws| rg.astar(&s, &t, &opts, ws))
     })?;
     outcome(py, out, grid.ndim())
 }

@@ -1,12 +1,10 @@
 //! A* on an occupancy grid (paper: f(n) = g(n) + h(n) and its weighted variants), 2D and 3D.
 use super::heuristic::Heuristic;
-use super::neighborhood::{
-    five_direction_mask, goal_angle, move_table, moves, MoveSet, Neighborhood,
-};
+use super::neighborhood::{five_direction_mask, goal_angle, moves, MoveSet, Neighborhood};
 use super::open_list::{Keyed, OpenList};
 use super::status::SearchStatus;
 use super::weighting::{WeightPlan, Weighting};
-use super::workspace::{NodeStore, Store, Workspace, NO_PARENT};
+use super::workspace::{PagedNodes, Workspace, NO_PARENT};
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::invalid;
@@ -66,20 +64,22 @@ pub struct SearchOutcome {
     pub memory_bytes: usize,
 }
 
-/// An open-list entry: f as its bit pattern and the cell's storage index. The open list pops
-/// the lowest f; among equal f the latest pushed (see `open_list`).
+/// An open-list entry: f as its bit pattern, the cell's storage index and its record's slot.
+/// The open list pops the lowest f; among equal f the latest pushed (see `open_list`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct OpenEntry {
     f_bits: u64,
     idx: u32,
+    slot: u32,
 }
 
 impl OpenEntry {
     #[inline]
-    fn new(f: f64, idx: usize) -> Self {
+    fn new(f: f64, idx: usize, slot: usize) -> Self {
         Self {
             f_bits: f.to_bits(),
             idx: idx as u32,
+            slot: slot as u32,
         }
     }
 }
@@ -117,7 +117,6 @@ pub fn astar(
         heuristic: options.heuristic,
         plan,
         moves: &mv,
-        corner_cutting: options.corner_cutting,
         five_direction: matches!(options.neighborhood, Neighborhood::FiveDirection { .. }),
         budget,
     };
@@ -148,24 +147,25 @@ struct Query<'a> {
     heuristic: Heuristic,
     plan: WeightPlan,
     moves: &'a MoveSet,
-    corner_cutting: bool,
     five_direction: bool,
     budget: Option<u64>,
 }
 
 fn search(query: &Query<'_>, ws: &mut Workspace) -> SearchOutcome {
-    let (store, open) = ws.prepare(query.grid);
-    match (store, query.grid.ndim() == 3) {
-        (Store::Dense(nodes), false) => run::<_, false>(query, nodes, open),
-        (Store::Dense(nodes), true) => run::<_, true>(query, nodes, open),
-        (Store::Bricks(nodes), _) => run::<_, true>(query, nodes, open),
+    let (nodes, open) = ws.prepare(query.grid);
+    if query.grid.ndim() == 3 {
+        run::<true>(query, nodes, open)
+    } else {
+        run::<false>(query, nodes, open)
     }
 }
 
-/// The search loop, specialised for 2D (`THREE = false`: z is constant, 2D distances).
-fn run<S: NodeStore, const THREE: bool>(
+/// The search loop, specialised for 2D (`THREE = false`: z is constant, 2D distances). Legality
+/// is read from the occupancy bytes; a node whose neighbours all lie in its own page reaches
+/// their records by a fixed slot offset, the others through the page table.
+fn run<const THREE: bool>(
     query: &Query<'_>,
-    nodes: &mut S,
+    nodes: &mut PagedNodes,
     open: &mut OpenList<OpenEntry>,
 ) -> SearchOutcome {
     let Query {
@@ -182,28 +182,38 @@ fn run<S: NodeStore, const THREE: bool>(
     let (sq, gq) = (to_padded(start), to_padded(goal));
     let goal_f = gq.map(f64::from);
     let cells = grid.cells();
-    let table =
-        (grid.ndim() == 2).then(|| grid.move_bits(query.corner_cutting, |g| move_table(g, moves)));
     let budget = query.budget.unwrap_or(u64::MAX);
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
 
+    let shift = nodes.shift();
+    let local_mask = shift.map(|b| (1u32 << b) - 1);
+    let in_page: Vec<isize> = moves
+        .moves
+        .iter()
+        .map(|m| {
+            ((m.delta[0] as isize) << (shift[1] + shift[2]))
+                + ((m.delta[1] as isize) << shift[2])
+                + m.delta[2] as isize
+        })
+        .collect();
+    let interior = |q: [u32; 3]| {
+        (0..3).all(|k| shift[k] == 0 || (q[k] & local_mask[k]).wrapping_sub(1) < local_mask[k] - 1)
+    };
+
     let start_idx = grid.padded_index(sq);
     let goal_idx = grid.padded_index(gq);
-    nodes.node(start_idx, sq).g = 0.0;
+    let start_slot = nodes.slot(sq);
+    *nodes.g(start_slot) = 0.0;
     open.reset(heuristic.estimate(std::array::from_fn(|k| {
         (f64::from(sq[k]) - goal_f[k]).abs()
     })));
-    open.push(OpenEntry::new(0.0, start_idx));
+    open.push(OpenEntry::new(0.0, start_idx, start_slot));
     while let Some(entry) = open.pop() {
-        let here = entry.idx as usize;
-        let q = grid.padded_coords(here);
-        let node = nodes.node(here, q);
-        if node.closed {
+        let (here, slot) = (entry.idx as usize, entry.slot as usize);
+        let Some(gcur) = nodes.close(slot) else {
             continue;
-        }
-        node.closed = true;
-        let gcur = node.g;
+        };
         expanded += 1;
         if here == goal_idx {
             status = SearchStatus::Found;
@@ -213,27 +223,31 @@ fn run<S: NodeStore, const THREE: bool>(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        let mut bits = match table {
-            Some(t) => u32::from(t[here]),
-            None => moves.legal(cells, here),
-        };
+        let q = nodes.coords(slot);
+        let mut bits = moves.legal(cells, here);
         if query.five_direction {
             let alpha = goal_angle(goal_f[0] - f64::from(q[0]), goal_f[1] - f64::from(q[1]));
             bits &= u32::from(five_direction_mask(alpha));
         }
+        let inside = interior(q);
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let m = &moves.moves[dir];
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
             let ng = gcur + m.cost;
-            let next = here.wrapping_add_signed(m.offset);
-            let n = nodes.node(next, nq);
-            if n.closed || ng >= n.g {
+            let nslot = if inside {
+                slot.wrapping_add_signed(in_page[dir])
+            } else {
+                nodes.slot(nq)
+            };
+            // Closed records hold a negative g, so this also skips them.
+            let g = nodes.g(nslot);
+            if ng >= *g {
                 continue;
             }
-            n.g = ng;
-            n.parent = dir as u8;
+            *g = ng;
+            *nodes.parent(nslot) = dir as u8;
             let dz = if THREE {
                 (f64::from(nq[2]) - goal_f[2]).abs()
             } else {
@@ -253,7 +267,11 @@ fn run<S: NodeStore, const THREE: bool>(
             } else {
                 heuristic.estimate_2d(d[0], d[1])
             };
-            open.push(OpenEntry::new(ng + w * h, next));
+            open.push(OpenEntry::new(
+                ng + w * h,
+                here.wrapping_add_signed(m.offset),
+                nslot,
+            ));
             generated += 1;
         }
     }
@@ -261,10 +279,12 @@ fn run<S: NodeStore, const THREE: bool>(
     let memory_bytes = nodes.bytes() + open.capacity_bytes();
     let (path, cost) = if status == SearchStatus::Found {
         let mut q = gq;
-        let cost = nodes.node(grid.padded_index(q), q).g;
+        let goal_slot = nodes.slot(q);
+        let cost = nodes.cost(goal_slot);
         let mut path = vec![goal];
         loop {
-            let parent = nodes.node(grid.padded_index(q), q).parent;
+            let slot = nodes.slot(q);
+            let parent = *nodes.parent(slot);
             if parent == NO_PARENT {
                 break;
             }
@@ -364,10 +384,20 @@ mod tests {
 
     #[test]
     fn optimal_costs_equal_reference_dijkstra() {
-        for seed in 0..40u64 {
-            let three = seed % 2 == 1;
-            let shape: Vec<usize> = if three { vec![6, 5, 4] } else { vec![12, 9] };
-            let grid = random_grid(&shape, 25, seed);
+        // Shapes within one page, across page borders, and one cell wide.
+        let shapes: [&[usize]; 8] = [
+            &[12, 9],
+            &[6, 5, 4],
+            &[40, 37],
+            &[17, 9, 10],
+            &[1, 45],
+            &[45, 1],
+            &[1, 1, 20],
+            &[33, 2],
+        ];
+        for seed in 0..48u64 {
+            let shape = shapes[seed as usize % shapes.len()];
+            let grid = random_grid(shape, if shape.contains(&1) { 10 } else { 25 }, seed);
             let free: Vec<[i64; 3]> = (0..grid.cell_count())
                 .map(|i| {
                     let d = grid.dims();
@@ -403,6 +433,40 @@ mod tests {
                     assert_eq!(got.status, SearchStatus::NoPath);
                     assert!(got.path.is_empty());
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn a_reused_workspace_gives_what_a_fresh_one_gives() {
+        for shape in [&[70usize, 53][..], &[19, 18, 17]] {
+            let grid = random_grid(shape, 20, 3);
+            let d = grid.dims();
+            let mut ws = Workspace::default();
+            let mut x = 99u64;
+            let mut cell = || loop {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                let p = [0, 1, 2].map(|k| (x >> (16 * k)) as i64 % d[k] as i64);
+                if !grid.is_blocked(p) {
+                    return p[..grid.ndim()].to_vec();
+                }
+            };
+            for i in 0..30 {
+                let (s, g) = (cell(), cell());
+                let o = SearchOptions {
+                    corner_cutting: i % 2 == 0,
+                    max_expansions: (i % 5 == 0).then_some(40),
+                    ..Default::default()
+                };
+                let reused = astar(&grid, &s, &g, &o, &mut ws).unwrap();
+                let fresh = run(&grid, &s, &g, o);
+                assert_eq!(
+                    (reused.status, &reused.path, reused.cost, reused.expanded),
+                    (fresh.status, &fresh.path, fresh.cost, fresh.expanded),
+                    "query {i}: {s:?} -> {g:?}"
+                );
             }
         }
     }

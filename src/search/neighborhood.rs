@@ -25,11 +25,15 @@ pub struct Move {
     pub need: u32,
 }
 
-/// The moves of a grid and the storage offsets of its neighbourhood cells.
+/// The moves of a grid, the storage offsets of its neighbourhood cells and, in 2D, the legal
+/// moves of each of the 512 occupancy patterns of a 3x3 block (so legality costs nine byte
+/// reads and one look-up, with nothing built per cell).
 #[derive(Debug, Clone)]
 pub struct MoveSet {
     pub moves: Vec<Move>,
     around: Vec<(u32, isize)>,
+    patterns: Vec<u8>,
+    column: isize,
 }
 
 /// The paper's 2D numbering O1..O8 (Table 1), row by row with O2 = +y (north).
@@ -100,19 +104,39 @@ pub fn moves(grid: &OccupancyGrid, corner_cutting: bool) -> MoveSet {
         .iter()
         .map(|&d| (neighbour_bit(d), grid.offset(d)))
         .collect();
-    MoveSet { moves, around }
+    let mut set = MoveSet {
+        moves,
+        around,
+        patterns: Vec::new(),
+        column: grid.offset([1, 0, 0]),
+    };
+    if grid.ndim() == 2 {
+        set.patterns = set.pattern_table_2d();
+    }
+    set
 }
 
 impl MoveSet {
-    /// Bit set of the moves legal from the cell at storage index `here`: one read of each
-    /// neighbourhood cell, then one mask test per move.
+    /// Bit set of the moves legal from the free cell at storage index `here`.
     #[inline]
     pub fn legal(&self, cells: &[u8], here: usize) -> u32 {
         if self.moves.len() == 8 {
-            self.legal_fixed::<8>(cells, here)
+            self.legal_2d(cells, here)
         } else {
             self.legal_fixed::<26>(cells, here)
         }
+    }
+
+    /// 2D legality: the 3x3 occupancy pattern (bit 3 (dx + 1) + (dy + 1)) looked up.
+    #[inline(always)]
+    fn legal_2d(&self, cells: &[u8], here: usize) -> u32 {
+        let column = |c: usize| {
+            u32::from(cells[c - 1]) | u32::from(cells[c]) << 1 | u32::from(cells[c + 1]) << 2
+        };
+        let west = column(here.wrapping_add_signed(-self.column));
+        let east = column(here.wrapping_add_signed(self.column));
+        let pattern = west | column(here) << 3 | east << 6;
+        self.patterns.get(pattern as usize).map_or(0, |&b| u32::from(b))
     }
 
     /// `legal` with the move count known at compile time, so the loops unroll.
@@ -151,29 +175,6 @@ impl MoveSet {
             })
             .collect()
     }
-}
-
-/// `MoveSet::legal` for every stored cell of a 2D grid (border cells get 0), from each cell's
-/// 3x3 occupancy pattern and a 512-entry table.
-pub fn move_table(grid: &OccupancyGrid, moves: &MoveSet) -> Vec<u8> {
-    let cells = grid.cells();
-    let [px, py, _] = grid.padded_dims();
-    let patterns = moves.pattern_table_2d();
-    let mut table = vec![0u8; cells.len()];
-    for x in 1..px - 1 {
-        let column = |x: usize| &cells[x * py..(x + 1) * py];
-        let (west, mid, east) = (column(x - 1), column(x), column(x + 1));
-        let row = &mut table[x * py..(x + 1) * py];
-        for y in 1..py - 1 {
-            if mid[y] != 0 {
-                continue;
-            }
-            let bits =
-                |c: &[u8]| u32::from(c[y - 1]) | u32::from(c[y]) << 1 | u32::from(c[y + 1]) << 2;
-            row[y] = patterns[(bits(west) | bits(mid) << 3 | bits(east) << 6) as usize];
-        }
-    }
-    table
 }
 
 /// The angle alpha of Table 1: clockwise from the O2 (+y) direction to the vector (dx, dy), in
@@ -224,7 +225,7 @@ mod tests {
     }
 
     #[test]
-    fn move_table_matches_direct_legality() {
+    fn pattern_legality_matches_direct_legality() {
         let mut x = 5u64;
         let flags: Vec<bool> = (0..400)
             .map(|_| {
@@ -237,16 +238,13 @@ mod tests {
         let g = OccupancyGrid::from_blocked(&[20, 20], flags).unwrap();
         for cc in [false, true] {
             let set = moves(&g, cc);
-            let table = move_table(&g, &set);
             for px in 1..21 {
                 for py in 1..21 {
                     let i = g.padded_index([px, py, 0]);
-                    let want = if g.cells()[i] == 0 {
-                        set.legal(g.cells(), i) as u8
-                    } else {
-                        0
-                    };
-                    assert_eq!(table[i], want, "cell {px},{py} cc {cc}");
+                    if g.cells()[i] == 0 {
+                        let want = set.legal_fixed::<8>(g.cells(), i);
+                        assert_eq!(set.legal(g.cells(), i), want, "cell {px},{py} cc {cc}");
+                    }
                 }
             }
         }

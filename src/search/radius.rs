@@ -128,7 +128,7 @@ impl<'g> RadiusGrid<'g> {
     ) -> Vec<Result<SearchOutcome>> {
         queries
             .par_iter()
-            .map(|(s, g)| pool.with(|ws| self.astar(s, g, options, ws)))
+            .map(|(s, g)| pool.with(self.grid, |ws| self.astar(s, g, options, ws)))
             .collect()
     }
 }

@@ -1,7 +1,6 @@
-//! Search state that repeated queries reuse without paying for the whole grid each time: dense
-//! records with generation stamps for 2D grids, and bricks allocated on first touch for 3D
-//! grids, so a query on a 500^3 grid pays for the region it explores, not for 125 million
-//! voxels, and a short query on a large voxel map does not first initialise a record per voxel.
+//! Search state sized to what a search touches: node records live in pages (16x16 tiles in 2D,
+//! 8x8x8 bricks in 3D) allocated on first touch, so a short query on a 20000^2 grid or a 500^3
+//! voxel map pays for the region it explores, not for a record per cell.
 use crate::grid::OccupancyGrid;
 use std::sync::Mutex;
 
@@ -10,132 +9,150 @@ use super::open_list::OpenList;
 
 const NO_PAGE: u32 = u32::MAX;
 pub(crate) const NO_PARENT: u8 = u8::MAX;
+/// g of a node not reached yet.
+pub(crate) const UNREACHED: f64 = f64::INFINITY;
+const SIGN: u64 = 1 << 63;
 
-/// Per-cell search record.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Node {
-    pub g: f64,
-    stamp: u32,
-    pub parent: u8,
-    pub closed: bool,
-}
-
-const FRESH: Node = Node {
-    g: f64::INFINITY,
-    stamp: 0,
-    parent: NO_PARENT,
-    closed: false,
-};
-
-/// Where a search keeps its node records.
-pub(crate) trait NodeStore {
-    /// The record of the cell at storage index `idx` (padded coordinates `q`).
-    fn node(&mut self, idx: usize, q: [u32; 3]) -> &mut Node;
-    fn bytes(&self) -> usize;
-}
-
-/// One record per cell, invalidated in O(1) between searches by a generation stamp.
+/// Node records in pages of `1 << bits` cells, one page per tile (2D) or brick (3D) of the
+/// padded grid. A record is g (its sign bit set once the node is closed, so that one comparison
+/// `new_g >= g` rejects both closed and not-improved neighbours) and the move it was reached by.
 #[derive(Debug, Default)]
-pub(crate) struct DenseNodes {
-    stamp: u32,
-    nodes: Vec<Node>,
-}
-
-impl DenseNodes {
-    fn reset(&mut self, cells: usize) {
-        if self.nodes.len() != cells {
-            self.nodes = vec![FRESH; cells];
-            self.stamp = 0;
-        }
-        if self.stamp == u32::MAX {
-            self.nodes.fill(FRESH);
-            self.stamp = 0;
-        }
-        self.stamp += 1;
-    }
-}
-
-impl NodeStore for DenseNodes {
-    #[inline(always)]
-    fn node(&mut self, idx: usize, _q: [u32; 3]) -> &mut Node {
-        let stamp = self.stamp;
-        let n = &mut self.nodes[idx];
-        if n.stamp != stamp {
-            *n = Node { stamp, ..FRESH };
-        }
-        n
-    }
-
-    fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>()
-    }
-}
-
-/// Records in bricks (8x8x8 cells) allocated on first touch, so that memory follows the
-/// explored region; only the touched bricks are cleared between searches.
-#[derive(Debug, Default)]
-pub(crate) struct BrickNodes {
+pub(crate) struct PagedNodes {
     shape: [usize; 3],
-    bricks: [usize; 3],
-    pages: Vec<u32>,
+    shift: [u32; 3],
+    tiles: [usize; 3],
+    table: Vec<u32>,
     touched: Vec<u32>,
-    nodes: Vec<Node>,
+    /// Padded coordinates of each page's first cell.
+    origin: Vec<[u32; 3]>,
+    g: Vec<f64>,
+    parent: Vec<u8>,
 }
 
-const SHIFT: u32 = 3;
-const BRICK: usize = 1 << (3 * SHIFT);
-
-impl BrickNodes {
+impl PagedNodes {
+    /// Prepares for a search on a grid of padded shape `padded`, dropping the previous pages.
     fn reset(&mut self, padded: [usize; 3]) {
-        if self.shape != padded || self.pages.is_empty() {
+        if self.shape != padded || self.table.is_empty() {
             self.shape = padded;
-            self.bricks = padded.map(|n| (n >> SHIFT) + 1);
-            self.pages = vec![NO_PAGE; self.bricks.iter().product()];
+            self.shift = if padded[2] == 1 { [4, 4, 0] } else { [3, 3, 3] };
+            self.tiles = std::array::from_fn(|k| (padded[k] >> self.shift[k]) + 1);
+            self.table = vec![NO_PAGE; self.tiles.iter().product()];
             self.touched.clear();
         }
-        for &b in &self.touched {
-            self.pages[b as usize] = NO_PAGE;
+        for &t in &self.touched {
+            self.table[t as usize] = NO_PAGE;
         }
         self.touched.clear();
-        self.nodes.clear();
+        self.origin.clear();
+        self.g.clear();
+        self.parent.clear();
     }
-}
 
-impl NodeStore for BrickNodes {
+    /// Cells per page.
     #[inline(always)]
-    fn node(&mut self, _idx: usize, q: [u32; 3]) -> &mut Node {
-        let brick = ((q[0] >> SHIFT) as usize * self.bricks[1] + (q[1] >> SHIFT) as usize)
-            * self.bricks[2]
-            + (q[2] >> SHIFT) as usize;
-        let mut page = self.pages[brick];
-        if page == NO_PAGE {
-            page = (self.nodes.len() / BRICK) as u32;
-            self.nodes.resize(self.nodes.len() + BRICK, FRESH);
-            self.pages[brick] = page;
-            self.touched.push(brick as u32);
-        }
-        let m = (1 << SHIFT) - 1;
-        let offset = (((q[0] & m) << (2 * SHIFT)) | ((q[1] & m) << SHIFT) | (q[2] & m)) as usize;
-        &mut self.nodes[page as usize * BRICK + offset]
+    fn page_len(&self) -> usize {
+        1 << (self.shift[0] + self.shift[1] + self.shift[2])
     }
 
-    fn bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>() + self.pages.len() * 4
+    /// The record slot of the cell at padded coordinates `q`, its page allocated on first touch.
+    #[inline(always)]
+    pub fn slot(&mut self, q: [u32; 3]) -> usize {
+        let s = self.shift;
+        let tile = ((q[0] >> s[0]) as usize * self.tiles[1] + (q[1] >> s[1]) as usize)
+            * self.tiles[2]
+            + (q[2] >> s[2]) as usize;
+        let mut page = self.table[tile];
+        if page == NO_PAGE {
+            page = self.origin.len() as u32;
+            self.table[tile] = page;
+            self.touched.push(tile as u32);
+            self.origin.push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
+            let len = self.g.len() + self.page_len();
+            self.g.resize(len, UNREACHED);
+            self.parent.resize(len, NO_PARENT);
+        }
+        let m = s.map(|b| (1u32 << b) - 1);
+        let local = ((q[0] & m[0]) << (s[1] + s[2])) | ((q[1] & m[1]) << s[2]) | (q[2] & m[2]);
+        ((page as usize) << (s[0] + s[1] + s[2])) | local as usize
+    }
+
+    /// Padded coordinates of the cell in `slot`.
+    #[inline(always)]
+    pub fn coords(&self, slot: usize) -> [u32; 3] {
+        let s = self.shift;
+        let o = self.origin[slot >> (s[0] + s[1] + s[2])];
+        let local = slot as u32;
+        [
+            o[0] | (local >> (s[1] + s[2])) & ((1 << s[0]) - 1),
+            o[1] | (local >> s[2]) & ((1 << s[1]) - 1),
+            o[2] | local & ((1 << s[2]) - 1),
+        ]
+    }
+
+    /// Log2 of the page's side along each axis.
+    #[inline(always)]
+    pub fn shift(&self) -> [u32; 3] {
+        self.shift
+    }
+
+    /// g of the node in `slot`, negative zero or below once closed.
+    #[inline(always)]
+    pub fn g(&mut self, slot: usize) -> &mut f64 {
+        &mut self.g[slot]
+    }
+
+    #[inline(always)]
+    pub fn parent(&mut self, slot: usize) -> &mut u8 {
+        &mut self.parent[slot]
+    }
+
+    /// Closes the node in `slot`, returning its g, or None when it was closed already.
+    #[inline(always)]
+    pub fn close(&mut self, slot: usize) -> Option<f64> {
+        let g = &mut self.g[slot];
+        let bits = g.to_bits();
+        if bits & SIGN != 0 {
+            return None;
+        }
+        *g = f64::from_bits(bits | SIGN);
+        Some(f64::from_bits(bits))
+    }
+
+    /// The g of a closed or open node (its sign cleared).
+    #[inline]
+    pub fn cost(&self, slot: usize) -> f64 {
+        self.g[slot].abs()
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.g.capacity() * std::mem::size_of::<f64>()
+            + self.parent.capacity()
+            + self.origin.capacity() * std::mem::size_of::<[u32; 3]>()
+            + (self.table.capacity() + self.touched.capacity()) * std::mem::size_of::<u32>()
+    }
+
+    /// Frees the pages (keeping the page table) when everything held exceeds `cap` bytes.
+    fn trim(&mut self, cap: usize) {
+        if self.bytes() > cap {
+            for &t in &self.touched {
+                self.table[t as usize] = NO_PAGE;
+            }
+            *self = Self {
+                shape: self.shape,
+                shift: self.shift,
+                tiles: self.tiles,
+                table: std::mem::take(&mut self.table),
+                ..Self::default()
+            };
+        }
     }
 }
 
-/// Reusable search memory: node records and the open list.
+/// Reusable search memory: node pages and the open list.
 #[derive(Debug, Default)]
 pub struct Workspace {
-    dense: DenseNodes,
-    bricks: BrickNodes,
+    pub(crate) nodes: PagedNodes,
     pub(crate) open: OpenList<OpenEntry>,
-}
-
-/// The node store a search on `grid` uses, reset for a new query.
-pub(crate) enum Store<'a> {
-    Dense(&'a mut DenseNodes),
-    Bricks(&'a mut BrickNodes),
 }
 
 impl Workspace {
@@ -143,29 +160,40 @@ impl Workspace {
     pub(crate) fn prepare(
         &mut self,
         grid: &OccupancyGrid,
-    ) -> (Store<'_>, &mut OpenList<OpenEntry>) {
-        let padded = grid.padded_dims();
-        let cells: usize = padded.iter().product();
-        let store = if grid.ndim() == 2 {
-            self.dense.reset(cells);
-            Store::Dense(&mut self.dense)
-        } else {
-            self.bricks.reset(padded);
-            Store::Bricks(&mut self.bricks)
-        };
-        (store, &mut self.open)
+    ) -> (&mut PagedNodes, &mut OpenList<OpenEntry>) {
+        self.nodes.reset(grid.padded_dims());
+        (&mut self.nodes, &mut self.open)
+    }
+
+    /// Bytes of search memory held: node pages, page table and open list.
+    pub(crate) fn bytes(&self) -> usize {
+        self.nodes.bytes() + self.open.capacity_bytes()
+    }
+
+    /// Drops the node pages and the open list's storage beyond `cap` bytes each.
+    fn trim(&mut self, cap: usize) {
+        self.nodes.trim(cap);
+        if self.open.capacity_bytes() > cap {
+            self.open = OpenList::default();
+        }
     }
 }
 
-/// Workspaces kept with a grid so that repeated and parallel queries reuse their memory.
+/// Search memory kept with a grid so that repeated and parallel queries reuse it. Bounded: it
+/// keeps at most one workspace per thread of the parallel pool, and after each query a
+/// workspace keeps its node pages and its open list only while each holds at most as many bytes
+/// as the grid has cells (at least 4 MiB); the rest is freed. Dropped with the grid.
 #[derive(Debug, Default)]
 pub struct WorkspacePool {
     free: Mutex<Vec<Workspace>>,
 }
 
+/// The least memory a workspace may keep between queries, whatever the grid's size.
+const MIN_KEPT: usize = 4 << 20;
+
 impl WorkspacePool {
-    /// Runs `f` with a workspace from the pool, returning it afterwards.
-    pub fn with<R>(&self, f: impl FnOnce(&mut Workspace) -> R) -> R {
+    /// Runs `f` with a workspace from the pool on `grid`, returning it afterwards (trimmed).
+    pub fn with<R>(&self, grid: &OccupancyGrid, f: impl FnOnce(&mut Workspace) -> R) -> R {
         let mut ws = self
             .free
             .lock()
@@ -173,9 +201,64 @@ impl WorkspacePool {
             .unwrap_or_default()
             .unwrap_or_default();
         let r = f(&mut ws);
+        ws.trim(grid.cells().len().max(MIN_KEPT));
         if let Ok(mut v) = self.free.lock() {
-            v.push(ws);
+            if v.len() < rayon::current_num_threads() {
+                v.push(ws);
+            }
         }
         r
+    }
+
+    /// Bytes held by the kept workspaces.
+    pub fn bytes(&self) -> usize {
+        self.free
+            .lock()
+            .map(|v| v.iter().map(Workspace::bytes).sum())
+            .unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pages_round_trip_coordinates() {
+        for padded in [[35, 19, 1], [10, 11, 12]] {
+            let mut nodes = PagedNodes::default();
+            nodes.reset(padded);
+            for x in 0..padded[0] as u32 {
+                for y in 0..padded[1] as u32 {
+                    for z in 0..padded[2] as u32 {
+                        let slot = nodes.slot([x, y, z]);
+                        assert_eq!(nodes.coords(slot), [x, y, z]);
+                        assert_eq!(*nodes.g(slot), UNREACHED);
+                    }
+                }
+            }
+            let cells: usize = padded.iter().product();
+            assert!(nodes.g.len() >= cells && nodes.g.len() < 8 * cells);
+        }
+    }
+
+    #[test]
+    fn the_pool_is_bounded_and_trimmed() {
+        let grid = OccupancyGrid::empty(&[3000, 3000]).unwrap();
+        let pool = WorkspacePool::default();
+        pool.with(&grid, |ws| {
+            let (nodes, _) = ws.prepare(&grid);
+            for x in 1..3000 {
+                for y in (1..3000).step_by(16) {
+                    nodes.slot([x, y, 0]);
+                }
+            }
+            assert!(ws.bytes() > grid.cells().len());
+        });
+        assert!(pool.bytes() <= grid.cells().len().max(MIN_KEPT) + (3002usize / 16 + 1).pow(2) * 8);
+        for _ in 0..10 {
+            pool.with(&grid, |_| ());
+        }
+        assert!(pool.free.lock().unwrap().len() <= rayon::current_num_threads());
     }
 }

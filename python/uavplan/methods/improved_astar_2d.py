@@ -3,9 +3,8 @@ heuristic with dynamic weight, five-direction search, improved Floyd pruning, cu
 
 Every stage is kept in the returned :class:`MethodResult` with its own metrics, so that tables,
 ablations and figures read one object. What is timed: ``time_s`` of the raw stage is the
-search time measured inside Rust (``PlanResult.elapsed_s``: the search, including the grid's
-move table and, for the obstacle ratio, its obstacle-count table when the grid has not been
-searched before); later stages add the wall-clock time of the ``prune_floyd`` and ``bspline``
+search time measured inside Rust (``PlanResult.elapsed_s``: the search, including, for the
+obstacle ratio, the grid's obstacle-count table when no search on the grid has built it yet); later stages add the wall-clock time of the ``prune_floyd`` and ``bspline``
 calls. Converting a NumPy map into an :class:`OccupancyGrid` is not timed.
 """
 from __future__ import annotations
