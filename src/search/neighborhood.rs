@@ -136,7 +136,9 @@ impl MoveSet {
         let west = column(here.wrapping_add_signed(-self.column));
         let east = column(here.wrapping_add_signed(self.column));
         let pattern = west | column(here) << 3 | east << 6;
-        self.patterns.get(pattern as usize).map_or(0, |&b| u32::from(b))
+        self.patterns
+            .get(pattern as usize)
+            .map_or(0, |&b| u32::from(b))
     }
 
     /// `legal` with the move count known at compile time, so the loops unroll.

@@ -1,14 +1,16 @@
 //! The open list: a bucket queue over f whose current bucket is kept as levels of equal f, with
-//! a heap for what falls below it.
+//! a heap for what falls below the bucket range.
 //!
-//! Entries whose f lies in the current bucket go to its levels; later ones are appended to
-//! their bucket, which is sorted into levels only when the search reaches it; earlier ones
-//! (weighted or adaptive f is not monotone) and the overflow of a bucket with too many distinct
-//! f go to a binary heap. A pop takes the smaller f of the heap and the levels, so pops come in
-//! exact f order; among equal f the most recently pushed entry of the levels comes first
-//! (depth-first among ties, which on grids favours the deeper node just as "larger g first" does,
-//! and never changes the cost found). A grid A* frontier holds huge plateaus of equal f: as
-//! levels, pushing onto and popping from a plateau are O(1), where a heap pays O(log n) each.
+//! Entries whose f lies in the current bucket go to its levels; other ones are appended to
+//! their bucket, which is sorted into levels only when the search reaches it. An entry below
+//! the current bucket (weighted or adaptive f is not monotone) moves the cursor down to its
+//! bucket, putting the current levels back into theirs; only f below the base and the overflow
+//! of a bucket with too many distinct f go to a binary heap. A pop takes the smaller f of the
+//! heap and the levels, so pops come in exact f order; among equal f the most recently pushed
+//! entry comes first (depth-first among ties, which on grids favours the deeper node just as
+//! "larger g first" does, and never changes the cost found). A grid A* frontier holds huge
+//! plateaus of equal f: as levels, pushing onto and popping from a plateau are O(1), where a
+//! heap pays O(log n) each.
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
@@ -61,6 +63,8 @@ pub(crate) struct OpenList<E: Copy + Keyed> {
     buckets: Vec<Vec<E>>,
     overflow: Vec<E>,
     pending: usize,
+    /// Whether the levels hold bucket `current` (else it waits in `buckets`, unsorted).
+    loaded: bool,
 }
 
 impl<E: Copy + Keyed> Default for OpenList<E> {
@@ -75,6 +79,7 @@ impl<E: Copy + Keyed> Default for OpenList<E> {
             buckets: Vec::new(),
             overflow: Vec::new(),
             pending: 0,
+            loaded: true,
         }
     }
 }
@@ -94,27 +99,53 @@ impl<E: Copy + Keyed> OpenList<E> {
         self.base = base;
         self.current = 0;
         self.pending = 0;
+        self.loaded = true;
     }
 
     #[inline]
     pub fn push(&mut self, e: E) {
         let offset = (f64::from_bits(e.key_bits()) - self.base) * (1.0 / WIDTH);
-        if offset >= (self.current + 1) as f64 {
+        if offset >= self.current as f64 {
             let b = offset as usize;
-            if b >= SPAN {
+            if b == self.current && self.loaded {
+                self.push_current(e);
+            } else if b >= SPAN {
                 self.overflow.push(e);
             } else {
-                if b >= self.buckets.len() {
-                    self.buckets.resize_with(b + 1, Vec::new);
-                }
-                self.buckets[b].push(e);
-                self.pending += 1;
+                self.push_bucket(b, e);
             }
-        } else if offset >= self.current as f64 {
-            self.push_current(e);
+        } else if offset >= 0.0 {
+            self.unload();
+            self.current = offset as usize;
+            self.push_bucket(self.current, e);
         } else {
-            // Below the current bucket (or NaN).
+            // Below the base (or NaN).
             self.push_low(e);
+        }
+    }
+
+    #[inline]
+    fn push_bucket(&mut self, b: usize, e: E) {
+        if b >= self.buckets.len() {
+            self.buckets.resize_with(b + 1, Vec::new);
+        }
+        self.buckets[b].push(e);
+        self.pending += 1;
+    }
+
+    /// Puts the levels back into the current bucket (equal f keep their push order).
+    fn unload(&mut self) {
+        if !self.loaded {
+            return;
+        }
+        self.loaded = false;
+        if self.current >= self.buckets.len() {
+            self.buckets.resize_with(self.current + 1, Vec::new);
+        }
+        while let Some((_, mut v)) = self.levels.pop() {
+            self.pending += v.len();
+            self.buckets[self.current].append(&mut v);
+            self.spare.push(v);
         }
     }
 
@@ -158,6 +189,8 @@ impl<E: Copy + Keyed> OpenList<E> {
             match (level, low) {
                 (Some(k), Some(l)) if l < k => return self.low.pop().map(|l| l.entry),
                 (Some(_), _) => return self.pop_level(),
+                // A bucket still waiting may hold lower f than the heap.
+                (None, Some(_)) if self.pending > 0 => self.advance(),
                 (None, Some(_)) => return self.low.pop().map(|l| l.entry),
                 (None, None) => {
                     if self.pending == 0 && self.overflow.is_empty() {
@@ -196,7 +229,10 @@ impl<E: Copy + Keyed> OpenList<E> {
             }
             return;
         }
-        self.current += 1;
+        if self.loaded {
+            self.current += 1;
+        }
+        self.loaded = true;
         while self.buckets[self.current].is_empty() {
             self.current += 1;
         }
@@ -288,6 +324,62 @@ mod tests {
             assert_eq!(list.pop(), Some(b));
         }
         assert_eq!(list.pop(), None);
+    }
+
+    /// An entry with its key (in 1/4096 cell units: up to 128 distinct keys per bucket) and the
+    /// order it was pushed in.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    struct Tagged {
+        key: u64,
+        id: u64,
+    }
+    impl Keyed for Tagged {
+        fn key_bits(&self) -> u64 {
+            (self.key as f64 / 4096.0).to_bits()
+        }
+    }
+
+    /// Ties pop latest pushed first, exactly as a heap on (lowest key, highest push number),
+    /// through falling keys (the cursor moving down), plateaus and buckets with many keys.
+    #[test]
+    fn ties_pop_latest_first_like_a_reference_heap() {
+        for seed in 1..6u64 {
+            let mut x = seed;
+            let mut next = move || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                x
+            };
+            let mut list: OpenList<Tagged> = OpenList::default();
+            let mut reference = BinaryHeap::new();
+            list.reset(1.0);
+            let mut floor = 6400u64;
+            for id in 0..60_000u64 {
+                if next() % 3 != 0 {
+                    let key = match next() % 8 {
+                        0 => floor.saturating_sub(next() % 400),
+                        1 => floor,
+                        2 => next() % 5000,
+                        _ => floor + next() % (200 * seed),
+                    };
+                    list.push(Tagged { key, id });
+                    reference.push((std::cmp::Reverse(key), id));
+                } else {
+                    let want = reference
+                        .pop()
+                        .map(|(std::cmp::Reverse(key), id)| Tagged { key, id });
+                    assert_eq!(list.pop(), want, "seed {seed}");
+                    if let Some(t) = want {
+                        floor = t.key;
+                    }
+                }
+            }
+            while let Some((std::cmp::Reverse(key), id)) = reference.pop() {
+                assert_eq!(list.pop(), Some(Tagged { key, id }));
+            }
+            assert_eq!(list.pop(), None);
+        }
     }
 
     #[test]

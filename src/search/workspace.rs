@@ -66,7 +66,8 @@ impl PagedNodes {
             page = self.origin.len() as u32;
             self.table[tile] = page;
             self.touched.push(tile as u32);
-            self.origin.push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
+            self.origin
+                .push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
             let len = self.g.len() + self.page_len();
             self.g.resize(len, UNREACHED);
             self.parent.resize(len, NO_PARENT);
@@ -181,15 +182,16 @@ impl Workspace {
 
 /// Search memory kept with a grid so that repeated and parallel queries reuse it. Bounded: it
 /// keeps at most one workspace per thread of the parallel pool, and after each query a
-/// workspace keeps its node pages and its open list only while each holds at most as many bytes
-/// as the grid has cells (at least 4 MiB); the rest is freed. Dropped with the grid.
+/// workspace keeps its node pages and its open list only while each holds at most 64 MiB or, on
+/// a larger grid, as many bytes as the grid has cells; beyond that they are freed. Dropped with
+/// the grid.
 #[derive(Debug, Default)]
 pub struct WorkspacePool {
     free: Mutex<Vec<Workspace>>,
 }
 
-/// The least memory a workspace may keep between queries, whatever the grid's size.
-const MIN_KEPT: usize = 4 << 20;
+/// The memory a workspace may keep between queries on any grid (a 2048^2 search fits).
+const MIN_KEPT: usize = 64 << 20;
 
 impl WorkspacePool {
     /// Runs `f` with a workspace from the pool on `grid`, returning it afterwards (trimmed).
@@ -244,18 +246,18 @@ mod tests {
 
     #[test]
     fn the_pool_is_bounded_and_trimmed() {
-        let grid = OccupancyGrid::empty(&[3000, 3000]).unwrap();
+        let grid = OccupancyGrid::empty(&[9000, 9000]).unwrap();
         let pool = WorkspacePool::default();
         pool.with(&grid, |ws| {
             let (nodes, _) = ws.prepare(&grid);
-            for x in 1..3000 {
-                for y in (1..3000).step_by(16) {
+            for x in 1..9000 {
+                for y in (1..9000).step_by(16) {
                     nodes.slot([x, y, 0]);
                 }
             }
             assert!(ws.bytes() > grid.cells().len());
         });
-        assert!(pool.bytes() <= grid.cells().len().max(MIN_KEPT) + (3002usize / 16 + 1).pow(2) * 8);
+        assert!(pool.bytes() <= grid.cells().len().max(MIN_KEPT) + (9002usize / 16 + 1).pow(2) * 8);
         for _ in 0..10 {
             pool.with(&grid, |_| ());
         }
