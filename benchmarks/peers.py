@@ -19,7 +19,9 @@ import json
 import math
 import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Iterator
@@ -55,6 +57,14 @@ class Config:
     networkx_max_cells: int = 512 * 512
     seed: int = 20240601
     include_3d: bool = True
+    # One call from an array (setup included), the huge grid, the inner loop and threads.
+    one_shot_sizes: tuple[int, ...] = (1024, 2048, 4096)
+    one_shot_repeat: int = 3
+    scipy_one_shot_max_cells: int = 2048 * 2048  # its graph of a 4096² map takes gigabytes
+    large_size: int = 20000
+    expansion_size: int = 2048
+    expansion_repeat: int = 5
+    many_queries: int = 16
 
     @classmethod
     def quick(cls) -> Config:
@@ -66,6 +76,11 @@ class Config:
             scenarios=1,
             repeat_small=3,
             repeat_large=1,
+            one_shot_sizes=(1024,),
+            one_shot_repeat=1,
+            expansion_size=512,
+            expansion_repeat=3,
+            many_queries=8,
         )
 
 
@@ -797,8 +812,8 @@ def uavplan_check(row: Row) -> str:
 
 def table_rows(rows: list[Row], repeats_for: dict[str, int]) -> list[str]:
     lines = [
-        "| map | q | peer | solves | build ms | query ms | × uavplan | expanded | ns/exp | cost "
-        "| vs optimal | path |",
+        ("| map | q | peer | solves | build ms | query ms | × uavplan | expanded | ns/exp | cost "
+        "| vs optimal | path |"),
         "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---|---|",
     ]
     marks = {"reached": "†", "settled": "‡", "expanded": ""}
@@ -953,10 +968,310 @@ def to_json(value: Any) -> Any:
 
 
 # ----------------------------------------------------------------------------------------------
+# Cost proportional to the work: one call from an array, a huge grid, the inner loop, threads
+
+
+class TcodPath2dPeer(Peer):
+    """tcod.path.path2d: tcod's one-call A* on an integer cost array (corners cut)."""
+
+    name = "tcod.path2d"
+    package = "tcod"
+
+    def __init__(self) -> None:
+        import tcod.path
+
+        self.lib = tcod.path
+
+    def convention(self, ndim: int, corner_cutting: bool) -> Convention:
+        if not corner_cutting:
+            return not_available("path2d has no move rule beyond cell costs")
+        return Convention("corners cut", "path2d(cost, cardinal=100000, diagonal=141421)")
+
+    def prepare(self, blocked: np.ndarray, corner_cutting: bool) -> Any:
+        return (~blocked).astype(np.int8)
+
+    def solve(self, cost: Any, query: Query, corner_cutting: bool) -> Run:
+        t0 = time.perf_counter()
+        path = self.lib.path2d(
+            cost,
+            start_points=[query.start],
+            end_points=[query.goal],
+            cardinal=100_000,
+            diagonal=141_421,
+        )
+        seconds = time.perf_counter() - t0
+        return Run(seconds, path.astype(np.int64) if len(path) else None)
+
+
+@dataclass
+class OneShotRecord:
+    problem: str
+    convention: str
+    peer: str
+    status: str  # "ok" or why it did not run
+    times_s: list[float] = field(default_factory=list)  # setup + query, every run
+    conversion_s: float | None = None  # uavplan: OccupancyGrid(array) alone, best run
+    cost: float | None = None
+    optimal: float | None = None
+    invalid: str | None = None
+
+    @property
+    def best_s(self) -> float:
+        return min(self.times_s)
+
+
+def one_shot(cfg: Config) -> list[OneShotRecord]:
+    """One call from a NumPy array, each library's own setup (conversion, graph) included."""
+    factories = [UavplanPeer, TcodPath2dPeer, TcodPeer, PyAstar2dPeer, ScipyPeer]
+    peers = []
+    for factory in factories:
+        try:
+            peers.append(factory())
+        except ImportError as exc:
+            print(f"one-shot: {factory.name} not installed ({exc})", file=sys.stderr)
+    records = []
+    for size in cfg.one_shot_sizes:
+        for density in cfg.densities:
+            problem = random_problem(size, density, 2, cfg.seed)
+            query = problem.queries[0]
+            for corner_cutting in (False, True):
+                print(f"one-shot {problem.name} [{CONVENTIONS[corner_cutting]}]", file=sys.stderr)
+                optimal = None
+                for peer in peers:
+                    if not peer.convention(2, corner_cutting).available:
+                        continue
+                    rec = OneShotRecord(problem.name, CONVENTIONS[corner_cutting], peer.name, "ok")
+                    records.append(rec)
+                    if peer.name == ScipyPeer.name and problem.cells > cfg.scipy_one_shot_max_cells:
+                        rec.status = f"skipped: map > {cfg.scipy_one_shot_max_cells} cells"
+                        continue
+                    for _ in range(cfg.one_shot_repeat):
+                        gc.collect()
+                        gc.disable()
+                        try:
+                            t0 = time.perf_counter()
+                            run = peer.solve(peer.prepare(problem.blocked, corner_cutting), query,
+                                             corner_cutting)
+                            rec.times_s.append(time.perf_counter() - t0)
+                        finally:
+                            gc.enable()
+                    if peer.name == UavplanPeer.name:
+                        conversions = []
+                        for _ in range(cfg.one_shot_repeat):
+                            t0 = time.perf_counter()
+                            uavplan.OccupancyGrid(problem.blocked)
+                            conversions.append(time.perf_counter() - t0)
+                        rec.conversion_s = min(conversions)
+                    rec.invalid, rec.cost = check_path(run.path, problem.blocked, query,
+                                                       corner_cutting)
+                    if peer.name == UavplanPeer.name:
+                        optimal = rec.cost
+                    rec.optimal = optimal
+    return records
+
+
+LARGE_GRID_SCRIPT = """
+import json, sys, time
+import numpy as np
+import uavplan
+def peak():
+    # VmHWM, not ru_maxrss: a child's ru_maxrss starts from its parent's peak.
+    with open("/proc/self/status") as f:
+        return next(int(l.split()[1]) * 1024 for l in f if l.startswith("VmHWM:"))
+n = int(sys.argv[1])
+blocked = np.zeros((n, n), dtype=bool)
+blocked.fill(False)  # every page of the input touched, so that it counts before the call
+before = peak()
+start, goal = (n // 2, n // 2), (n // 2 + 5, n // 2)
+t0 = time.perf_counter()
+r = uavplan.astar(blocked, start, goal)
+seconds = time.perf_counter() - t0
+after = peak()
+t0 = time.perf_counter()
+uavplan.OccupancyGrid(blocked)
+conversion = time.perf_counter() - t0
+print(json.dumps({"seconds": seconds, "conversion_s": conversion, "expanded": r.expanded,
+                  "found": r.found, "extra_peak_bytes": after - before,
+                  "input_bytes": blocked.nbytes, "grid_bytes": (n + 2) ** 2,
+                  "memory_bytes": r.memory_bytes}))
+"""
+
+
+def large_grid(cfg: Config) -> dict[str, Any]:
+    """A few-expansion query on a huge free grid from an array, in a fresh process (peak RSS)."""
+    print(f"large grid {cfg.large_size}²", file=sys.stderr)
+    out = subprocess.run(
+        [sys.executable, "-c", LARGE_GRID_SCRIPT, str(cfg.large_size)],
+        check=True, capture_output=True, text=True,
+    )
+    return {"size": cfg.large_size, **json.loads(out.stdout)}
+
+
+def paper_searches() -> list[tuple[str, dict[str, Any]]]:
+    """The plain search and the paper's weightings as `_core.search` keywords."""
+    return [
+        ("plain A*, MovingAI rule", {}),
+        ("plain A*, corners cut", {"corner_cutting": True}),
+        ("method 1: obstacle ratio + dynamic weight, five directions, Euclidean h",
+         {"heuristic": "euclidean", "weighting": "obstacle_ratio", "neighborhood": "five"}),
+        ("obstacle ratio + dynamic weight, full neighbourhood, Euclidean h",
+         {"heuristic": "euclidean", "weighting": "obstacle_ratio"}),
+        ("method 2's global plan: distance ratio + dynamic weight", {"weighting": "distance_ratio"}),
+        ("method 3's adaptive weight (2D, w 2 → 1)",
+         {"weighting": "adaptive", "max_iterations": 10**7}),
+    ]
+
+
+def expansion_costs(cfg: Config) -> list[dict[str, Any]]:
+    """ns per expansion on a prepared grid (its first search done before timing)."""
+    problem = random_problem(cfg.expansion_size, 0.2, 2, cfg.seed)
+    grid = uavplan.OccupancyGrid(problem.blocked)
+    query = problem.queries[0]
+    rows = []
+    for label, keywords in paper_searches():
+        print(f"expansions: {label}", file=sys.stderr)
+        uavplan._core.search(grid, query.start, query.goal, **keywords)
+        runs = [
+            uavplan._core.search(grid, query.start, query.goal, **keywords)
+            for _ in range(cfg.expansion_repeat)
+        ]
+        best = min(r[5] for r in runs)
+        expanded = runs[0][3]
+        rows.append({"search": label, "keywords": keywords, "expanded": expanded,
+                     "cost": runs[0][2], "elapsed_s": [r[5] for r in runs],
+                     "ns_per_expansion": best / expanded * 1e9})
+    return rows
+
+
+THREADS_SCRIPT = """
+import json, sys, time
+import numpy as np
+import uavplan
+blocked = np.load(sys.argv[1])
+pairs = np.load(sys.argv[2])
+grid = uavplan.OccupancyGrid(blocked)
+starts, goals = [tuple(p) for p in pairs[:, 0]], [tuple(p) for p in pairs[:, 1]]
+uavplan.astar_many(grid, starts, goals)
+times = []
+for _ in range(int(sys.argv[3])):
+    t0 = time.perf_counter()
+    uavplan.astar_many(grid, starts, goals)
+    times.append(time.perf_counter() - t0)
+print(json.dumps(times))
+"""
+
+
+def threads_speedup(cfg: Config, tmp: Path) -> dict[str, Any]:
+    """astar_many on one prepared grid with RAYON_NUM_THREADS=1 and 2 (fresh processes)."""
+    problem = random_problem(cfg.expansion_size, 0.2, 2, cfg.seed)
+    rng = np.random.default_rng([cfg.seed, 7])
+    free = np.argwhere(~problem.blocked)
+    pairs = free[rng.integers(0, len(free), size=(cfg.many_queries, 2))]
+    np.save(tmp / "blocked.npy", problem.blocked)
+    np.save(tmp / "pairs.npy", pairs)
+    out: dict[str, Any] = {"map": problem.name, "queries": cfg.many_queries}
+    for threads in (1, 2):
+        print(f"astar_many with {threads} thread(s)", file=sys.stderr)
+        env = {**os.environ, "RAYON_NUM_THREADS": str(threads)}
+        run = subprocess.run(
+            [sys.executable, "-c", THREADS_SCRIPT, str(tmp / "blocked.npy"),
+             str(tmp / "pairs.npy"), str(cfg.expansion_repeat)],
+            check=True, capture_output=True, text=True, env=env,
+        )
+        out[f"threads_{threads}_s"] = json.loads(run.stdout)
+    out["speedup"] = min(out["threads_1_s"]) / min(out["threads_2_s"])
+    return out
+
+
+def work_markdown(shots: list[OneShotRecord], large: dict[str, Any],
+                  expansions: list[dict[str, Any]], threads: dict[str, Any],
+                  cfg: Config) -> tuple[str, str]:
+    """The headline tables of this section (the README shows them) and the one-shot details."""
+    out = ["\n## One call from a NumPy array (each library's own setup included)\n"]
+    out.append(
+        "Wall time of one query from a bool array: uavplan's `astar(array)` converts it; tcod, "
+        "pyastar2d and scipy build their cost array or graph. Best of "
+        f"{cfg.one_shot_repeat}. × fastest: uavplan / the fastest other peer solving the same "
+        "rule (pyastar2d, whose diagonal costs 1, is not one); × pyastar2d: uavplan / "
+        "pyastar2d. conversion: `OccupancyGrid(array)` as a share of uavplan's call.\n"
+    )
+    out += [
+        ("| map | rule | uavplan ms | conversion | fastest other peer | its ms | × fastest "
+        "| pyastar2d ms | × pyastar2d |"),
+        "|---|---|---:|---:|---|---:|---:|---:|---:|",
+    ]
+    detail = ["\n## One call from a NumPy array, every peer\n",
+              "| map | rule | peer | one-shot ms | × uavplan | vs optimal | path |",
+              "|---|---|---|---:|---:|---|---|"]
+    key = lambda r: (r.problem, r.convention)
+    for (problem, convention), group in itertools.groupby(shots, key=key):
+        group = list(group)
+        base = next(r for r in group if r.peer == UavplanPeer.name)
+        ok = [r for r in group if r.status == "ok" and r.invalid is None]
+        same = [r for r in ok if r.peer not in (UavplanPeer.name, PyAstar2dPeer.name)]
+        fastest = min(same, key=lambda r: r.best_s, default=None)
+        easy = next((r for r in ok if r.peer == PyAstar2dPeer.name), None)
+        rule = "MovingAI rule" if convention == CONVENTIONS[False] else "corners cut"
+        share = f"{base.conversion_s / base.best_s:.0%}" if base.conversion_s else ""
+        out.append(
+            f"| {problem} | {rule} | {fmt_ms(base.best_s)} | {share} | "
+            + (f"{fastest.peer} | {fmt_ms(fastest.best_s)} | {base.best_s / fastest.best_s:.2f}× | "
+               if fastest else "— | | | ")
+            + (f"{fmt_ms(easy.best_s)} | {base.best_s / easy.best_s:.2f}× |" if easy else "— | |")
+        )
+        for r in group:
+            if r.status != "ok":
+                detail.append(f"| {problem} | {rule} | {r.peer} | {r.status} | | | |")
+                continue
+            check = "optimal" if r.cost and r.optimal and abs(r.cost / r.optimal - 1) <= 1e-9 else (
+                f"{fmt_excess(r.cost / r.optimal - 1)}" if r.cost and r.optimal else "—")
+            if r.peer == PyAstar2dPeer.name and check != "optimal":
+                check += " (easier problem)"
+            detail.append(
+                f"| {problem} | {rule} | {r.peer} | {fmt_ms(r.best_s)} | "
+                f"{r.best_s / base.best_s:.3g}× | {check} | {r.invalid or 'valid'} |"
+            )
+    n = large["size"]
+    out += [
+        f"\n## A short query on a huge grid: {n}² free cells from a NumPy array\n",
+        ("| query | expanded | wall time incl. conversion | conversion alone | extra peak memory "
+        "| input array | grid storage | search memory |"),
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        (f"| ({n // 2}, {n // 2}) → ({n // 2 + 5}, {n // 2}) | {large['expanded']} | "
+        f"{large['seconds']:.3f} s | {large['conversion_s']:.3f} s | "
+        f"{large['extra_peak_bytes'] / 1e6:,.0f} MB | {large['input_bytes'] / 1e6:,.0f} MB | "
+        f"{large['grid_bytes'] / 1e6:,.0f} MB | {large['memory_bytes'] / 1e6:.1f} MB |"),
+        ("\nExtra peak memory: the process's peak RSS after the call minus before it (the input "
+        "array already in memory), measured in a fresh process."),
+    ]
+    out += [
+        f"\n## Inner loop: ns per expansion on a prepared {cfg.expansion_size}² 20 % grid\n",
+        "| search | expanded | ns / expansion |",
+        "|---|---:|---:|",
+    ]
+    out += [f"| {r['search']} | {r['expanded']:,} | {r['ns_per_expansion']:.0f} |"
+            for r in expansions]
+    out.append(
+        f"\nPlanResult.elapsed_s / expanded, best of {cfg.expansion_repeat}, corner to corner; "
+        "the grid searched once before timing."
+    )
+    out += [
+        f"\n## astar_many: {threads['queries']} queries on {threads['map']}\n",
+        "| 1 thread | 2 threads | speed-up |",
+        "|---:|---:|---:|",
+        (f"| {min(threads['threads_1_s']) * 1e3:.0f} ms | {min(threads['threads_2_s']) * 1e3:.0f} ms "
+        f"| {threads['speedup']:.2f}× |"),
+        ("\nRAYON_NUM_THREADS sets the size of the parallel pool; best of "
+        f"{cfg.expansion_repeat}, each in a fresh process."),
+    ]
+    return "\n".join(out), "\n".join(detail)
+
+
+# ----------------------------------------------------------------------------------------------
 # CLI
 
 
-def parse_args(argv: list[str] | None) -> tuple[Config, Path]:
+def parse_args(argv: list[str] | None) -> tuple[Config, Path, Path | None]:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
@@ -978,6 +1293,11 @@ def parse_args(argv: list[str] | None) -> tuple[Config, Path]:
         default=Path(__file__).resolve().parent / "results" / "peers.json",
         help="JSON results file; the markdown goes beside it as .md "
         "(default benchmarks/results/peers.json)",
+    )
+    parser.add_argument(
+        "--update-readme",
+        type=Path,
+        help="rewrite the generated benchmark block of this README with the run's headline tables",
     )
     args = parser.parse_args(argv)
     cfg = Config.quick() if args.quick else Config()
@@ -1005,7 +1325,7 @@ def parse_args(argv: list[str] | None) -> tuple[Config, Path]:
         cfg = replace(cfg, scenarios=args.scenarios)
     if args.no_3d:
         cfg = replace(cfg, include_3d=False)
-    return cfg, args.out
+    return cfg, args.out, args.update_readme
 
 
 def problems(cfg: Config) -> Iterator[Problem]:
@@ -1018,8 +1338,27 @@ def problems(cfg: Config) -> Iterator[Problem]:
         yield from movingai_problems(cfg, 3)
 
 
+def command(argv: list[str] | None) -> str:
+    return " ".join(["python", "benchmarks/peers.py", *(sys.argv[1:] if argv is None else argv)])
+
+
+README_START = "<!-- benchmarks: generated by `python benchmarks/peers.py --update-readme README.md` -->"
+README_END = "<!-- end of benchmarks -->"
+
+
+def update_readme(path: Path, headline: str) -> None:
+    """Replaces the README's generated block with this run's headline tables."""
+    text = path.read_text()
+    head, sep, rest = text.partition(README_START)
+    _, sep2, tail = rest.partition(README_END)
+    if not sep or not sep2:
+        raise SystemExit(f"{path}: no block between {README_START!r} and {README_END!r}")
+    body = headline.replace("\n## ", "\n### ").strip()
+    path.write_text(f"{head}{README_START}\n{body}\n{README_END}{tail}")
+
+
 def main(argv: list[str] | None = None) -> int:
-    cfg, out = parse_args(argv)
+    cfg, out, readme = parse_args(argv)
     peers, missing = make_peers(cfg)
     build = core_build()
     started = time.perf_counter()
@@ -1032,14 +1371,22 @@ def main(argv: list[str] | None = None) -> int:
         for corner_cutting in (False, True):
             print(f"{problem.name} [{CONVENTIONS[corner_cutting]}]", file=sys.stderr)
             rows += run_problem(problem, corner_cutting, peers, cfg, cap_hits, repeats)
-    text = markdown(rows, peers, repeats_for, cfg)
+    with tempfile.TemporaryDirectory() as tmp:
+        shots, large = one_shot(cfg), large_grid(cfg)
+        expansions, threads = expansion_costs(cfg), threads_speedup(cfg, Path(tmp))
+    headline, detail = work_markdown(shots, large, expansions, threads, cfg)
+    machine = (
+        f"Recorded run: `{command(argv)}` on {time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores "
+        f"({cpu_model()}), {platform.system()} {platform.machine()}, Python "
+        f"{platform.python_version()}."
+    )
+    headline += "\n\n" + machine
+    text = markdown(rows, peers, repeats_for, cfg) + "\n" + headline + "\n" + detail
     print(text)
     for name, why in missing.items():
         print(f"\n{name}: not installed here ({why}); not run.")
     meta = {
-        "command": " ".join(
-            ["python", "benchmarks/peers.py", *(sys.argv[1:] if argv is None else argv)]
-        ),
+        "command": command(argv),
         "date": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         "wall_s": time.perf_counter() - started,
         "cpu": cpu_model(),
@@ -1050,10 +1397,23 @@ def main(argv: list[str] | None = None) -> int:
         "config": asdict(cfg),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
+    work = {
+        "one_shot": [asdict(r) for r in shots],
+        "large_grid": large,
+        "expansions": expansions,
+        "threads": threads,
+        "headline_md": headline,
+    }
     out.write_text(
-        json.dumps({"meta": meta, "rows": [asdict(r) for r in rows]}, indent=1, default=to_json)
+        json.dumps(
+            {"meta": meta, "rows": [asdict(r) for r in rows], "work": work},
+            indent=1,
+            default=to_json,
+        )
     )
     out.with_suffix(".md").write_text(text + "\n")
+    if readme is not None:
+        update_readme(readme, headline)
     print(f"\nwrote {out} and {out.with_suffix('.md')} in {meta['wall_s']:.0f} s", file=sys.stderr)
     return 0
 
