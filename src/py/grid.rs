@@ -3,7 +3,7 @@
 use super::convert::{real, type_name};
 use crate::grid::{distance, heights, OccupancyGrid};
 use crate::search::WorkspacePool;
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
