@@ -380,7 +380,7 @@ pub fn fusion_run<'py>(
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let (plan, outcomes) = detach(py, |stop| {
         let plan = pool
-            .with(|ws| plan_global(grid, &s, &t, &cfg, ws, stop))
+            .with(grid, |ws| plan_global(grid, &s, &t, &cfg, ws, stop))
             .map_err(polyline_error)?;
         let outcomes = simulate_many(grid, &plan, &scenarios, &cfg, stop)?;
         Ok::<_, PyErr>((plan, outcomes))

@@ -151,7 +151,7 @@ pub fn search<'py>(
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let out = detach(py, |stop| {
         let rg = RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?;
-        pool.with(|ws| rg.astar(&s, &t, &opts, ws, stop))
+        pool.with(grid, |ws| rg.astar(&s, &t, &opts, ws, stop))
     })?;
     outcome(py, out, grid.ndim())
 }

@@ -50,7 +50,7 @@ pub fn shortest_path<'py>(
     let (grid, pool) = (&*inner.grid, &*inner.pool);
     let out = detach(py, |stop| {
         let rg = RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?;
-        pool.with(|ws| rg.shortest_path(&s, &t, &opts, ws, stop))
+        pool.with(grid, |ws| rg.shortest_path(&s, &t, &opts, ws, stop))
     })?;
     converted(py, out, grid.ndim())
 }

@@ -13,7 +13,7 @@ use super::astar::{OpenEntry, SearchOutcome};
 use super::heuristic::Heuristic;
 use super::open_list::OpenList;
 use super::status::SearchStatus;
-use super::workspace::{NodeStore, Store, Workspace, NO_PARENT};
+use super::workspace::{PagedNodes, Workspace, NO_PARENT};
 use crate::error::Result;
 use crate::grid::bit_rows::{BitLines, BitTables};
 use crate::grid::OccupancyGrid;
@@ -84,11 +84,8 @@ pub fn jps(
     };
     let from = (s[0] as isize + 1, s[1] as isize + 1);
     let budget = options.max_expansions.unwrap_or(u64::MAX);
-    let (store, open) = ws.prepare(grid)?;
-    let mut out = match store {
-        Store::Dense(nodes) => run(&map, from, budget, nodes, open, stop)?,
-        Store::Bricks(nodes) => run(&map, from, budget, nodes, open, stop)?,
-    };
+    let (nodes, open) = ws.prepare(grid)?;
+    let mut out = run(&map, from, budget, nodes, open, stop)?;
     out.outcome.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
 }
@@ -273,11 +270,11 @@ fn step_cost((dx, dy): (isize, isize)) -> f64 {
 }
 
 /// A* over the jump points from `start` (padded coordinates).
-fn run<S: NodeStore>(
+fn run(
     map: &Map<'_>,
     start: (isize, isize),
     budget: u64,
-    nodes: &mut S,
+    nodes: &mut PagedNodes,
     open: &mut OpenList<OpenEntry>,
     stop: &Interrupt,
 ) -> Result<JumpOutcome> {
@@ -286,18 +283,17 @@ fn run<S: NodeStore>(
     let mut status = SearchStatus::NoPath;
     let goal_idx = map.index(map.goal);
     let start_idx = map.index(start);
-    nodes.node(start_idx, q(start)).g = 0.0;
+    let start_slot = nodes.slot(q(start));
+    *nodes.g(start_slot) = 0.0;
     open.reset(map.h(start));
-    open.push(OpenEntry::new(map.h(start), start_idx));
+    open.push(OpenEntry::new(map.h(start), start_idx, start_slot));
     while let Some(entry) = open.pop() {
-        let here = entry.idx as usize;
+        let (here, slot) = (entry.idx as usize, entry.slot as usize);
         let at = (here as isize / map.stride, here as isize % map.stride);
-        let node = nodes.node(here, q(at));
-        if node.closed {
+        let Some(g) = nodes.close(slot) else {
             continue;
-        }
-        node.closed = true;
-        let (g, arrived) = (node.g, node.parent);
+        };
+        let arrived = *nodes.parent(slot);
         expanded += 1;
         if expanded % STRIDE == 0 {
             stop.check()?;
@@ -322,13 +318,15 @@ fn run<S: NodeStore>(
             let to = (at.0 + d.0 * k, at.1 + d.1 * k);
             let ng = g + k as f64 * step_cost(d);
             let idx = map.index(to);
-            let n = nodes.node(idx, q(to));
-            if n.closed || ng >= n.g {
+            let nslot = nodes.slot(q(to));
+            // Closed records hold a negative g, so this also skips them.
+            let old = nodes.g(nslot);
+            if ng >= *old {
                 continue;
             }
-            n.g = ng;
-            n.parent = dir as u8;
-            open.push(OpenEntry::new(ng + map.h(to), idx));
+            *old = ng;
+            *nodes.parent(nslot) = dir as u8;
+            open.push(OpenEntry::new(ng + map.h(to), idx, nslot));
             generated += 1;
         }
     }
@@ -358,24 +356,28 @@ fn run<S: NodeStore>(
 /// direction it was reached in; its parent is the first expanded node back along that direction
 /// whose g plus the distance equals its g (the recorded parent does; any other such node is an
 /// equally short way).
-fn jump_chain<S: NodeStore>(map: &Map<'_>, nodes: &mut S) -> (Vec<[usize; 3]>, f64) {
+fn jump_chain(map: &Map<'_>, nodes: &mut PagedNodes) -> (Vec<[usize; 3]>, f64) {
     let unpad = |(x, y): (isize, isize)| [(x - 1) as usize, (y - 1) as usize, 0];
     let q = |(x, y): (isize, isize)| [x as u32, y as u32, 0];
     let mut at = map.goal;
-    let cost = nodes.node(map.index(at), q(at)).g;
+    let goal_slot = nodes.slot(q(at));
+    let cost = nodes.cost(goal_slot);
     let mut chain = vec![unpad(at)];
     loop {
-        let n = *nodes.node(map.index(at), q(at));
-        if n.parent == NO_PARENT {
+        let slot = nodes.slot(q(at));
+        let (parent, g) = (*nodes.parent(slot), nodes.cost(slot));
+        if parent == NO_PARENT {
             break;
         }
-        let d = DIRS[n.parent as usize];
+        let d = DIRS[parent as usize];
         let c = step_cost(d);
         let mut k = 1isize;
         loop {
             let back = (at.0 - d.0 * k, at.1 - d.1 * k);
-            let m = *nodes.node(map.index(back), q(back));
-            if m.closed && (m.g + k as f64 * c - n.g).abs() <= 1e-9 * n.g.max(1.0) {
+            let b = nodes.slot(q(back));
+            // Closed: the sign bit of g is set.
+            let closed = nodes.g(b).is_sign_negative();
+            if closed && (nodes.cost(b) + k as f64 * c - g).abs() <= 1e-9 * g.max(1.0) {
                 at = back;
                 break;
             }

@@ -139,7 +139,7 @@ impl<'g> RadiusGrid<'g> {
         let results: Vec<_> = stop.join(|| {
             queries
                 .par_iter()
-                .map(|(s, g)| pool.with(|ws| self.astar(s, g, options, ws, stop)))
+                .map(|(s, g)| pool.with(self.grid, |ws| self.astar(s, g, options, ws, stop)))
                 .collect()
         });
         stop.check()?;

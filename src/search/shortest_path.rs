@@ -134,7 +134,11 @@ impl RadiusGrid<'_> {
         let results: Vec<_> = stop.join(|| {
             queries
                 .par_iter()
-                .map(|(s, g)| pool.with(|ws| self.shortest_path(s, g, options, ws, stop)))
+                .map(|(s, g)| {
+                    pool.with(self.planning(), |ws| {
+                        self.shortest_path(s, g, options, ws, stop)
+                    })
+                })
                 .collect()
         });
         stop.check()?;
