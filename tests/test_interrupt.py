@@ -53,6 +53,28 @@ INTERRUPTIBLE = {
         """,
         "uavplan.astar_many(g, [(0, 0)] * 16, [(1499, 1499)] * 16, heuristic='zero')",
     ),
+    "shortest_path": (
+        """
+        rng = np.random.default_rng(1)
+        grid = rng.random((2000, 2000)) < 0.3; grid[:2, :2] = grid[-2:, -2:] = False
+        g = uavplan.OccupancyGrid(grid)
+        def check():
+            r = uavplan.shortest_path(g, (0, 0), (1, 1))
+            return [r.status, r.cost, r.algorithm]
+        """,
+        "uavplan.shortest_path(g, (0, 0), (1999, 1999))",
+    ),
+    "time_parametrize": (
+        """
+        from uavplan.flight import Vehicle, time_parametrize
+        quad = Vehicle(5.0, 2.0, 1.0, 1.0)
+        a = np.linspace(0, 400 * np.pi, 400000)
+        path = np.column_stack([50 * np.cos(a), 50 * np.sin(a), a])
+        def check():
+            return time_parametrize([[0, 0], [9, 0]], quad).duration
+        """,
+        "time_parametrize(path, quad, max_step=0.05)",
+    ),
     "prune_floyd": (
         """
         rng = np.random.default_rng(0)
@@ -122,14 +144,14 @@ def test_the_check_queries_are_right():
     assert [m.cost for m in many] == [pytest.approx(9 * 2**0.5), 4.0]
 
 
-# The child caps its address space at its current size + 1 GiB, then asks for more.
+# The child caps its address space at its current size + 256 MiB, then asks for more.
 MEMORY_CHILD = """
 import resource
 import numpy as np
 import uavplan
 with open("/proc/self/status") as f:
     size = next(int(line.split()[1]) * 1024 for line in f if line.startswith("VmSize:"))
-limit = size + 2**30
+limit = size + 2**28
 resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 {body}
 try:
@@ -146,13 +168,15 @@ ALLOCATIONS = {
     "search": (
         (
             "g = uavplan.OccupancyGrid(np.broadcast_to(np.False_, (12000, 12000)))\n"
-            "def attempt():\n    uavplan.astar(g, (0, 0), (11999, 11999))"
+            # Dijkstra (no heuristic) reaches every cell: 144 million records, 1.3 GB.
+            "def attempt():\n    uavplan.astar(g, (0, 0), (11999, 11999), heuristic='zero')"
         ),
         "search nodes:",
     ),
     "inflate": (
         (
-            "g = uavplan.OccupancyGrid(np.broadcast_to(np.False_, (12000, 12000)))\n"
+            # 64 MB of grid and 64 MB of flags fit under the cap; the distance transform does not.
+            "g = uavplan.OccupancyGrid(np.broadcast_to(np.False_, (8000, 8000)))\n"
             "def attempt():\n    g.inflate(2.0)"
         ),
         "distance transform:",

@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::interrupt::STRIDE;
 use crate::memory;
-use std::sync::Mutex;
+use std::sync::{Mutex, OnceLock};
 
 use super::astar::OpenEntry;
 use super::open_list::OpenList;
@@ -16,14 +16,24 @@ pub(crate) const NO_PARENT: u8 = u8::MAX;
 pub(crate) const UNREACHED: f64 = f64::INFINITY;
 const SIGN: u64 = 1 << 63;
 
+/// Tiles per chunk of the page table (`CHUNK_BITS` bits of the tile number).
+const CHUNK_BITS: u32 = 10;
+const CHUNK: usize = 1 << CHUNK_BITS;
+
 /// Node records in pages of `1 << bits` cells, one page per tile (2D) or brick (3D) of the
 /// padded grid. A record is g (its sign bit set once the node is closed, so that one comparison
 /// `new_g >= g` rejects both closed and not-improved neighbours) and the move it was reached by.
+/// The page table has two levels, a directory over chunks of `CHUNK` tiles and the chunks a
+/// search touched, so that a short query on a huge grid pays for neither a record nor a table
+/// entry per tile (a 20000^2 grid has 1.6 million tiles, a 6.3 MB flat table).
 #[derive(Debug, Default)]
 pub(crate) struct PagedNodes {
     shape: [usize; 3],
     shift: [u32; 3],
     tiles: [usize; 3],
+    /// Per chunk of tiles: its first entry in `table`, or `NO_PAGE`.
+    directory: Vec<u32>,
+    /// The touched chunks' entries: per tile its page, or `NO_PAGE`.
     table: Vec<u32>,
     touched: Vec<u32>,
     /// Padded coordinates of each page's first cell.
@@ -35,17 +45,20 @@ pub(crate) struct PagedNodes {
 impl PagedNodes {
     /// Prepares for a search on a grid of padded shape `padded`, dropping the previous pages.
     fn reset(&mut self, padded: [usize; 3]) -> Result<()> {
-        if self.shape != padded || self.table.is_empty() {
+        if self.shape != padded || self.directory.is_empty() {
             self.shape = padded;
             self.shift = if padded[2] == 1 { [4, 4, 0] } else { [3, 3, 3] };
-            self.tiles = std::array::from_fn(|k| (padded[k] >> self.shift[k]) + 1);
-            // An empty table after a failed allocation makes the next reset try again.
-            self.table = Vec::new();
-            self.table = memory::filled("search pages", self.tiles.iter().product(), NO_PAGE)?;
+            self.tiles = std::array::from_fn(|k| ((padded[k] - 1) >> self.shift[k]) + 1);
+            let chunks = self.tiles.iter().product::<usize>().div_ceil(CHUNK);
+            // An empty directory after a failed allocation makes the next reset try again.
+            self.directory = Vec::new();
+            self.directory = memory::filled("search pages", chunks, NO_PAGE)?;
+            self.table.clear();
             self.touched.clear();
         }
         for &t in &self.touched {
-            self.table[t as usize] = NO_PAGE;
+            let entry = self.entry(t as usize);
+            self.table[entry] = NO_PAGE;
         }
         self.touched.clear();
         self.origin.clear();
@@ -64,7 +77,8 @@ impl PagedNodes {
         memory::reserve("search nodes", &mut self.g, cells)?;
         memory::reserve("search nodes", &mut self.parent, cells)?;
         memory::reserve("search pages", &mut self.origin, pages)?;
-        memory::reserve("search pages", &mut self.touched, pages)
+        memory::reserve("search pages", &mut self.touched, pages)?;
+        memory::reserve("search pages", &mut self.table, CHUNK)
     }
 
     /// Cells per page.
@@ -80,10 +94,17 @@ impl PagedNodes {
         let tile = ((q[0] >> s[0]) as usize * self.tiles[1] + (q[1] >> s[1]) as usize)
             * self.tiles[2]
             + (q[2] >> s[2]) as usize;
-        let mut page = self.table[tile];
+        let mut chunk = self.directory[tile >> CHUNK_BITS];
+        if chunk == NO_PAGE {
+            chunk = self.table.len() as u32;
+            self.directory[tile >> CHUNK_BITS] = chunk;
+            self.table.resize(self.table.len() + CHUNK, NO_PAGE);
+        }
+        let entry = chunk as usize + (tile & (CHUNK - 1));
+        let mut page = self.table[entry];
         if page == NO_PAGE {
             page = self.origin.len() as u32;
-            self.table[tile] = page;
+            self.table[entry] = page;
             self.touched.push(tile as u32);
             self.origin
                 .push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
@@ -148,23 +169,28 @@ impl PagedNodes {
         self.g.capacity() * std::mem::size_of::<f64>()
             + self.parent.capacity()
             + self.origin.capacity() * std::mem::size_of::<[u32; 3]>()
-            + (self.table.capacity() + self.touched.capacity()) * std::mem::size_of::<u32>()
+            + (self.directory.capacity() + self.table.capacity() + self.touched.capacity())
+                * std::mem::size_of::<u32>()
     }
 
-    /// Frees the pages (keeping the page table) when everything held exceeds `cap` bytes.
+    /// Frees the pages and the table's chunks (keeping the directory) when everything held
+    /// exceeds `cap` bytes.
     fn trim(&mut self, cap: usize) {
         if self.bytes() > cap {
-            for &t in &self.touched {
-                self.table[t as usize] = NO_PAGE;
-            }
+            self.directory.fill(NO_PAGE);
             *self = Self {
                 shape: self.shape,
                 shift: self.shift,
                 tiles: self.tiles,
-                table: std::mem::take(&mut self.table),
+                directory: std::mem::take(&mut self.directory),
                 ..Self::default()
             };
         }
+    }
+
+    /// The table entry of a tile whose chunk is allocated.
+    fn entry(&self, tile: usize) -> usize {
+        self.directory[tile >> CHUNK_BITS] as usize + (tile & (CHUNK - 1))
     }
 }
 
@@ -224,7 +250,7 @@ impl WorkspacePool {
         let r = f(&mut ws);
         ws.trim(grid.cells().len().max(MIN_KEPT));
         if let Ok(mut v) = self.free.lock() {
-            if v.len() < rayon::current_num_threads() {
+            if v.len() < threads() {
                 v.push(ws);
             }
         }
@@ -238,6 +264,19 @@ impl WorkspacePool {
             .map(|v| v.iter().map(Workspace::bytes).sum())
             .unwrap_or(0)
     }
+}
+
+/// The threads that may hold a workspace at once: the cores (the size of rayon's default pool),
+/// read without starting that pool, so that a single query never spawns threads.
+fn threads() -> usize {
+    static THREADS: OnceLock<usize> = OnceLock::new();
+    *THREADS.get_or_init(|| {
+        std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .filter(|&n: &usize| n > 0)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    })
 }
 
 #[cfg(test)]
@@ -280,6 +319,6 @@ mod tests {
         for _ in 0..10 {
             pool.with(&grid, |_| ());
         }
-        assert!(pool.free.lock().unwrap().len() <= rayon::current_num_threads());
+        assert!(pool.free.lock().unwrap().len() <= threads());
     }
 }
