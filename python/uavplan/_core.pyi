@@ -14,6 +14,7 @@ __all__ = [
     "bspline",
     "check_limits",
     "clearance",
+    "fillet",
     "fusion_run",
     "line_of_sight",
     "paper_terrain",
@@ -135,6 +136,15 @@ def bspline(
     radius: float = 0.0,
     max_repairs: int = 50,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool, int, bool, float, float, float]: ...
+
+# (points, collision_free, fallback, length, max_curvature, reason or None)
+def fillet(
+    grid: _ArrayLike,
+    waypoints: npt.NDArray[np.float64],
+    max_curvature: float,
+    corner_cutting: bool = False,
+    radius: float = 0.0,
+) -> tuple[npt.NDArray[np.float64], bool, bool, float, float, Optional[str]]: ...
 
 # Method 2 (uavplan.methods.fusion wraps these; ``config`` is a uavplan.methods.fusion.FusionConfig).
 def validate_fusion_config(config: Any) -> None: ...

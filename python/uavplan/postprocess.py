@@ -21,7 +21,7 @@ from . import _core
 from ._args import flag, integer, occupancy, real
 from ._args import points as as_points
 
-__all__ = ["SmoothResult", "bspline", "prune_floyd"]
+__all__ = ["FilletResult", "SmoothResult", "bspline", "fillet", "prune_floyd"]
 
 
 @dataclass(frozen=True)
@@ -133,6 +133,55 @@ def bspline(
     points.flags.writeable = False
     control.flags.writeable = False
     return SmoothResult(points, control, collision_free, repairs, fallback, length, max_curvature, deviation)
+
+
+@dataclass(frozen=True)
+class FilletResult:
+    """Outcome of :func:`fillet`. ``points`` (K, d): the sampled lines and arcs, or the waypoint
+    polyline itself when ``fallback``; ``collision_free``: every consecutive pair passes the
+    call's test (with ``radius``, each arc chord keeps ``radius`` plus the arc's sagitta over it,
+    so the arcs themselves keep it); ``length`` of ``points``; ``max_curvature``: the bound the
+    curve keeps (the requested one where a corner was rounded, 0 for a straight path, infinite
+    for a fallback polyline that turns); ``reason``: why the bound could not be kept (None
+    otherwise)."""
+
+    points: np.ndarray = field(repr=False)
+    collision_free: bool
+    fallback: bool
+    length: float
+    max_curvature: float
+    reason: Optional[str]
+
+
+def fillet(
+    grid: Any,
+    waypoints: Any,
+    *,
+    max_curvature: float,
+    corner_cutting: bool = False,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> FilletResult:
+    """Smooth ``waypoints`` (typically from :func:`prune_floyd`) with a curvature bound: every
+    corner becomes the circular arc of radius ``1 / max_curvature`` (cells) tangent to both legs,
+    so the curve is tangent-continuous and its curvature never exceeds ``max_curvature`` (e.g.
+    ``cell_size / min_turn_radius`` for a fixed-wing vehicle). Where the waypoints are too close
+    for that radius, a corner turns back, or an arc would not keep clear of the obstacles (with
+    ``radius``: keep ``radius`` from them), the bound cannot be kept there: the waypoint polyline
+    is returned with ``fallback=True`` and ``reason`` says where and why. 2D and 3D (an arc lies
+    in its legs' plane); the interpreter is released. ``threshold`` and ``unknown`` as for
+    :func:`uavplan.astar`."""
+    raw = _core.fillet(
+        occupancy(grid, None, "fillet", threshold, unknown),
+        as_points("waypoints", waypoints),
+        real("max_curvature", max_curvature),
+        corner_cutting=flag("corner_cutting", corner_cutting),
+        radius=real("radius", radius),
+    )
+    points, collision_free, fallback, length, bound, reason = raw
+    points.flags.writeable = False
+    return FilletResult(points, collision_free, fallback, length, bound, reason)
 
 
 def _as_int(what: str, value: Any) -> int:

@@ -43,6 +43,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?)?;
     m.add_function(wrap_pyfunction!(path::prune_floyd, m)?)?;
     m.add_function(wrap_pyfunction!(path::bspline, m)?)?;
+    m.add_function(wrap_pyfunction!(path::fillet, m)?)?;
     m.add_function(wrap_pyfunction!(terrain3d::paper_terrain, m)?)?;
     m.add_function(wrap_pyfunction!(terrain3d::paper_terrain_surface, m)?)?;
     m.add_function(wrap_pyfunction!(terrain3d::paper_terrain_points, m)?)?;

@@ -6,7 +6,7 @@ use super::interrupt::detach;
 use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
 use crate::path::prune_floyd as floyd;
-use crate::smooth::{self, BsplineOptions};
+use crate::smooth::{self, fillet::fillet as fillet_corners, BsplineOptions};
 use numpy::PyReadonlyArray2;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -77,6 +77,36 @@ pub fn bspline<'py>(
         s.length,
         s.max_curvature,
         s.max_chord_deviation,
+    )
+        .into_pyobject(py)
+}
+
+/// Corner fillets of curvature `max_curvature` on (N, d) float64 waypoints. Returns (points,
+/// collision_free, fallback, length, max_curvature, reason or None).
+#[pyfunction]
+#[pyo3(signature = (grid, waypoints, max_curvature, corner_cutting=false, radius=0.0))]
+pub fn fillet<'py>(
+    py: Python<'py>,
+    grid: &Bound<'py, PyAny>,
+    waypoints: &Bound<'py, PyAny>,
+    max_curvature: f64,
+    corner_cutting: bool,
+    radius: f64,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let pts = points("waypoints", waypoints, g)?;
+    let test = SegmentTest::new(radius, corner_cutting)?;
+    let f = detach(py, |stop| {
+        fillet_corners(g, &pts, max_curvature, test, stop)
+    })?;
+    (
+        rows_array(py, &f.points, g.ndim())?,
+        f.collision_free,
+        f.fallback,
+        f.length,
+        f.max_curvature,
+        f.reason,
     )
         .into_pyobject(py)
 }

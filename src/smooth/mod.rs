@@ -2,6 +2,7 @@
 pub mod bezier;
 pub mod bspline;
 pub mod curvature;
+pub mod fillet;
 mod repair;
 
 pub use bspline::{bspline, BsplineOptions, Smoothed};

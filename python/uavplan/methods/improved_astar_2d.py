@@ -13,7 +13,7 @@ import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Optional
+from typing import Any, Optional, Union
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from .. import _core
 from .._args import occupancy, real
 from .._core import OccupancyGrid
 from ..metrics import path_length, turning_angle
-from ..postprocess import SmoothResult, bspline, prune_floyd
+from ..postprocess import FilletResult, SmoothResult, bspline, fillet, prune_floyd
 from ..result import PlanResult, Result
 from ..search import astar
 
@@ -67,7 +67,8 @@ class MethodResult(Result):
     ``path`` is the final path (smoothed points, else pruned, else raw) with its ``length``,
     ``turning_angle_deg`` and cumulative ``elapsed_s`` (the final stage's metrics); ``status``
     is the search's. ``raw`` is the grid path as float (N, 2); ``pruned`` the Floyd waypoints
-    (None when not pruned); ``smooth`` the B-spline result (None when not smoothed).
+    (None when not pruned); ``smooth`` the B-spline result, or the fillet result with
+    ``max_curvature`` (None when not smoothed).
     ``metrics`` maps each stage that ran, in order, among "raw", "pruned", "smooth", to its
     :class:`StageMetrics` (a plain dict, so that results pickle; treat it as read-only);
     ``final`` is the last.
@@ -77,7 +78,7 @@ class MethodResult(Result):
     search: PlanResult = field(repr=False)
     raw: np.ndarray = field(repr=False)
     pruned: Optional[np.ndarray] = field(repr=False)
-    smooth: Optional[SmoothResult] = field(repr=False)
+    smooth: Optional[Union[SmoothResult, FilletResult]] = field(repr=False)
     metrics: Mapping[str, StageMetrics]
 
     @property
@@ -138,6 +139,7 @@ def improved_2d(
     samples_per_segment: int = 20,
     radius: float = 0.0,
     corner_cutting: bool = False,
+    max_curvature: Optional[float] = None,
     threshold: Optional[float] = None,
     unknown: Optional[str] = None,
 ) -> MethodResult:
@@ -150,7 +152,11 @@ def improved_2d(
     post-processing stages; with ``radius > 0`` every stage (raw, pruned, and the continuous
     B-spline) keeps clearance >= ``radius`` from the blocked squares and the border (see
     :func:`uavplan.astar`). ``samples_per_segment`` goes to the B-spline. The defaults are the paper's method in full, with Euclidean h. ``threshold``
-    and ``unknown`` as for :func:`uavplan.astar`.
+    and ``unknown`` as for :func:`uavplan.astar`. ``max_curvature`` (1/cells, beyond the paper):
+    smooth with :func:`uavplan.postprocess.fillet` instead of the B-spline, so the final path's
+    curvature never exceeds it; ``smooth`` is then a
+    :class:`~uavplan.postprocess.FilletResult`, whose ``fallback`` and ``reason`` say where the
+    waypoints or the map leave no room for that curvature.
     """
     if strict and not five_direction:
         raise ValueError("strict: only applies to the five-direction search; pass five_direction=True")
@@ -176,13 +182,13 @@ def improved_2d(
         prune_s = time.perf_counter() - clock
     if search.found and smooth:
         clock = time.perf_counter()
-        smoothed = bspline(
-            occupancy,
-            search.path if pruned is None else pruned,
-            samples_per_segment=samples_per_segment,
-            corner_cutting=corner_cutting,
-            radius=radius,
-        )
+        waypoints = search.path if pruned is None else pruned
+        if max_curvature is None:
+            smoothed = bspline(
+                occupancy, waypoints, samples_per_segment=samples_per_segment, corner_cutting=corner_cutting, radius=radius
+            )
+        else:
+            smoothed = fillet(occupancy, waypoints, max_curvature=max_curvature, corner_cutting=corner_cutting, radius=radius)
         smooth_s = time.perf_counter() - clock
     return _assemble("improved", occupancy, search, pruned, smoothed, prune_s, smooth_s)
 
@@ -239,7 +245,7 @@ def _assemble(
     occupancy: OccupancyGrid,
     search: PlanResult,
     pruned: Optional[np.ndarray],
-    smoothed: Optional[SmoothResult],
+    smoothed: Optional[Union[SmoothResult, FilletResult]],
     prune_s: float,
     smooth_s: float,
 ) -> MethodResult:

@@ -42,7 +42,7 @@ import numbers
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Union
+from typing import Any, Literal, Optional, Union
 
 import numpy as np
 
@@ -51,7 +51,7 @@ from .._args import flag, frozen, integer, occupancy, real
 from .._args import points as as_points
 from .._core import OccupancyGrid
 from ..metrics import path_length, turning_angle
-from ..postprocess import prune_floyd
+from ..postprocess import fillet, prune_floyd
 from ..result import PlanResult, Result
 
 __all__ = [
@@ -546,7 +546,8 @@ class Plan3D(_ReturnRate, Result):
     ``raw_path`` is the planner's path as float64 (N, d); ``waypoints`` its Floyd-pruned form;
     ``path`` the final path (the Bezier samples when smoothed, else the waypoints); ``length``
     and ``turning_angle_deg`` are of ``path``, NaN when nothing was found. ``smoothing`` is the
-    Bezier outcome, or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
+    Bezier outcome, ``"fillet"`` / ``"polyline"`` with ``max_curvature`` (``smoothing_note`` then
+    says why the bound could not be kept), or ``"off"``. ``elapsed_s`` is the planner's time (Rust), ``post_s`` the
     pruning and smoothing wall time. ``seed`` is None for A*. ``work`` counts expansions (A*),
     samples (RRT) or ant steps (ACO). ``planner`` keeps the planner's own result.
     ``min_height_above_ground`` (:func:`min_height_above_ground` on the grid as given; measured
@@ -567,6 +568,7 @@ class Plan3D(_ReturnRate, Result):
     work: int
     memory_bytes: int = field(repr=False)
     planner: PlannerResult = field(repr=False)
+    smoothing_note: str = ""
 
 
 def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options: dict) -> tuple:
@@ -595,12 +597,24 @@ def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options:
 
 
 def _smooth(
-    g: OccupancyGrid, waypoints: np.ndarray, smooth: bool, degree: int, spacing: float, corner_cutting: bool, radius: float
+    g: OccupancyGrid,
+    waypoints: np.ndarray,
+    smooth: bool,
+    degree: int,
+    spacing: float,
+    corner_cutting: bool,
+    radius: float,
+    max_curvature: Optional[float],
 ):
+    """(points, outcome, note): the Bezier fit, or with ``max_curvature`` the corner fillets
+    (outcome "fillet", or "polyline" with the reason as the note)."""
     if not smooth or len(waypoints) == 0:
-        return waypoints, "off"
+        return waypoints, "off", ""
+    if max_curvature is not None:
+        f = fillet(g, waypoints, max_curvature=max_curvature, corner_cutting=corner_cutting, radius=radius)
+        return f.points, "polyline" if f.fallback else "fillet", f.reason or ""
     b = bezier(g, waypoints, degree=degree, spacing=spacing, corner_cutting=corner_cutting, radius=radius)
-    return b.points, b.outcome
+    return b.points, b.outcome, ""
 
 
 def plan_3d(
@@ -617,6 +631,7 @@ def plan_3d(
     radius: float = 0.0,
     min_agl: float = 0.0,
     ceiling: float | None = None,
+    max_curvature: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -638,10 +653,15 @@ def plan_3d(
     goal that violates them is a ValueError saying why. The result reports ``max_z`` of the final
     path and, when ``min_agl`` or ``ceiling`` is given, its ``min_height_above_ground`` (NaN
     otherwise: measuring reads the whole grid; :func:`min_height_above_ground` measures any
-    path)."""
+    path).
+
+    ``max_curvature`` (1/cells): smooth with :func:`uavplan.postprocess.fillet` instead, so the
+    final path's curvature never exceeds it (``smoothing == "fillet"``); where the waypoints or
+    the map leave no room for that, the result keeps the waypoint polyline (``smoothing ==
+    "polyline"``) and ``smoothing_note`` says where and why."""
     g = _grid(grid, threshold, unknown)
     derived = _heights(g, min_agl, ceiling, [("start", start), ("goal", goal)])
-    return _plan(derived, g, start, goal, method, seed, prune, smooth, degree, spacing, radius, options)
+    return _plan(derived, g, start, goal, method, seed, prune, smooth, degree, spacing, radius, options, max_curvature)
 
 
 def _plan(
@@ -657,6 +677,7 @@ def _plan(
     spacing: float,
     radius: float,
     options: dict,
+    max_curvature: Optional[float] = None,
 ) -> Plan3D:
     """:func:`plan_3d` on the derived grid ``g``; heights are measured on ``ground``."""
     prune, smooth = flag("prune", prune), flag("smooth", smooth)
@@ -670,7 +691,7 @@ def _plan(
         waypoints = prune_floyd(g, raw, corner_cutting=corner_cutting, radius=radius)
     else:
         waypoints = raw
-    path, smoothing = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting, radius)
+    path, smoothing, note = _smooth(g, waypoints, smooth, degree, spacing, corner_cutting, radius, max_curvature)
     post = time.perf_counter() - clock
     found = len(raw) > 0
     path = np.asarray(path, dtype=np.float64)
@@ -694,6 +715,7 @@ def _plan(
         work=work,
         memory_bytes=memory,
         planner=result,
+        smoothing_note=note,
     )._planned_on(ground)
 
 
@@ -716,6 +738,7 @@ class MissionResult(_ReturnRate, Result):
     accepted: int
     post_s: float
     seed: int | None
+    smoothing_note: str = ""
 
     @property
     def raw_length(self) -> float:
@@ -734,6 +757,7 @@ def mission_3d(
     radius: float = 0.0,
     min_agl: float = 0.0,
     ceiling: float | None = None,
+    max_curvature: float | None = None,
     threshold: float | None = None,
     unknown: str | None = None,
     **options: Any,
@@ -743,7 +767,7 @@ def mission_3d(
     each leg on its own so that every mission waypoint stays a joint, stitches the legs, and
     smooths the whole route with one :func:`bezier` curve, which interpolates its joints and so
     passes through every mission waypoint, with a continuous tangent there too. A leg that fails
-    makes the mission's status that leg's status and leaves ``path`` empty. ``radius`` as for
+    makes the mission's status that leg's status and leaves ``path`` empty. ``max_curvature`` as for :func:`plan_3d` (the whole route is filleted). ``radius`` as for
     :func:`plan_3d`: every leg and the smoothed route keep it (every mission waypoint must keep
     it too). Works in 2D too. ``threshold`` and ``unknown`` as for :func:`uavplan.astar`.
     ``min_agl`` and ``ceiling`` as for :func:`plan_3d`, on every leg and the smoothed route (the
@@ -768,13 +792,13 @@ def mission_3d(
     clock = time.perf_counter()
     if status == "found":
         stitched = np.concatenate([legs[0].waypoints] + [leg.waypoints[1:] for leg in legs[1:]])
-        path, smoothing = _smooth(g, stitched, smooth, degree, spacing, corner_cutting, radius)
+        path, smoothing, note = _smooth(g, stitched, smooth, degree, spacing, corner_cutting, radius, max_curvature)
         length, turning = path_length(path), turning_angle(path)
         path = np.asarray(path, dtype=np.float64)
         height, top = _height(g, ground, path), _max_z(path)
     else:
         stitched = np.zeros((0, g.ndim))
-        path, smoothing, length, turning = stitched, "off", math.nan, math.nan
+        path, smoothing, note, length, turning = stitched, "off", "", math.nan, math.nan
         height, top = math.nan, math.nan
     post = time.perf_counter() - clock + sum(leg.post_s for leg in legs)
     return MissionResult(
@@ -793,4 +817,5 @@ def mission_3d(
         elapsed_s=sum(leg.elapsed_s for leg in legs),
         post_s=post,
         seed=None if method == "astar" else seed,
+        smoothing_note=note,
     )._planned_on(ground)
