@@ -1,4 +1,5 @@
-"""Independent checks for grid paths: validity under the MovingAI move rules, and optimal costs.
+"""Independent checks for grid paths: validity under the MovingAI move rules, optimal costs, and
+clearance by brute force.
 
 Move rules (as in uavplan and the MovingAI benchmarks): 8-connected in 2D, 26-connected in 3D,
 step cost = Euclidean step length (1, sqrt2, sqrt3). Without corner cutting a move is legal only
@@ -98,6 +99,27 @@ def move_graph(grid, corner_cutting=False) -> csr_array:
         (np.concatenate(weights), (np.concatenate(sources), np.concatenate(targets))),
         shape=(grid.size, grid.size),
     )
+
+
+def brute_clearance(grid: np.ndarray, path: np.ndarray, samples: int = 400) -> float:
+    """Dense sampling of the path; exact point-to-square distance to every blocked cell and the
+    border (an upper bound on the exact clearance, within half a sampling step of it)."""
+    path = np.asarray(path, float)
+    if len(path) == 1:
+        return float(point_clearances(grid, path).min())
+    t = np.linspace(0.0, 1.0, samples + 1)[:, None]
+    return float(point_clearances(grid, np.concatenate([a + t * (b - a) for a, b in zip(path[:-1], path[1:])])).min())
+
+
+def point_clearances(grid: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Exact distance of each point to the blocked squares (cubes) and the outside."""
+    shape = np.array(grid.shape, float)
+    border = np.minimum(pts + 0.5, shape - 0.5 - pts).min(axis=1).clip(min=0.0)
+    blocked = np.argwhere(grid).astype(float)
+    if len(blocked) == 0:
+        return border
+    gap = np.maximum(np.abs(pts[:, None, :] - blocked[None, :, :]) - 0.5, 0.0)
+    return np.minimum(border, np.sqrt((gap**2).sum(axis=2)).min(axis=1))
 
 
 def _half_neighbourhood(ndim: int) -> list[np.ndarray]:

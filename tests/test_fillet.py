@@ -84,7 +84,8 @@ def test_with_a_radius_the_fillet_keeps_it(seed, radius):
         return
     assert clearance(grid, r.path) >= radius - 1e-9
     if not r.smooth.fallback:
-        assert r.smooth.max_curvature == 0.25
+        # The bound where a corner was rounded; a straight pruned path has none to round.
+        assert r.smooth.max_curvature == (0.25 if len(r.pruned) > 2 else 0.0)
     else:
         assert r.smooth.reason and np.array_equal(r.path, r.pruned)
 

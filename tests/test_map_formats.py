@@ -20,7 +20,13 @@ import pytest
 from PIL import Image
 from uavplan import astar
 from uavplan.geo import MapFrame
-from uavplan.maps import load_dem, load_octomap, load_ros_map, movingai_dir, terrain_from_heights
+from uavplan.maps import (
+    load_dem,
+    load_octomap,
+    load_ros_map,
+    movingai_dir,
+    terrain_from_heights,
+)
 
 NOTEBOOK_DATA = Path(__file__).resolve().parents[1] / "notebooks" / "data"
 

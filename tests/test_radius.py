@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pathcheck import brute_clearance, point_clearances
 from uavplan import OccupancyGrid, astar, astar_many, clearance
 from uavplan.maps import load_movingai
 from uavplan.methods import improved_2d, traditional_2d
@@ -24,27 +25,6 @@ SETTINGS = settings(deadline=None, max_examples=60, suppress_health_check=[Healt
 TOL = 1e-9
 BASIS = np.array([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 0, 3, 0], [1, 4, 1, 0]]) / 6.0
 ROOM = Path(__file__).parent / "data" / "room-64-64-8.map"
-
-
-def brute_clearance(grid: np.ndarray, path: np.ndarray, samples: int = 400) -> float:
-    """Dense sampling of the path; exact point-to-square distance to every blocked cell and the
-    border (an upper bound on the exact clearance, within half a sampling step of it)."""
-    path = np.asarray(path, float)
-    if len(path) == 1:
-        return float(point_clearances(grid, path).min())
-    t = np.linspace(0.0, 1.0, samples + 1)[:, None]
-    return float(point_clearances(grid, np.concatenate([a + t * (b - a) for a, b in zip(path[:-1], path[1:])])).min())
-
-
-def point_clearances(grid: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Exact distance of each point to the blocked squares (cubes) and the outside."""
-    shape = np.array(grid.shape, float)
-    border = np.minimum(pts + 0.5, shape - 0.5 - pts).min(axis=1).clip(min=0.0)
-    blocked = np.argwhere(grid).astype(float)
-    if len(blocked) == 0:
-        return border
-    gap = np.maximum(np.abs(pts[:, None, :] - blocked[None, :, :]) - 0.5, 0.0)
-    return np.minimum(border, np.sqrt((gap**2).sum(axis=2)).min(axis=1))
 
 
 def curve(control: np.ndarray, per_segment: int = 200) -> np.ndarray:

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pathcheck import point_clearances
 from uavplan import clearance
 from uavplan.methods.terrain_3d import (
     METHODS,
@@ -29,17 +30,6 @@ TOL = 1e-9
 SHAPE = (12, 12, 8)
 # Small budgets: the grids are tiny, and an unreachable goal must not run a long budget.
 OPTIONS = {"astar": {}, "rrt": {"step": 2.0, "max_samples": 2000}, "aco": {"ants": 8, "iterations": 8}}
-
-
-def point_clearances(grid: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Exact distance of each point to the blocked squares (cubes) and the outside."""
-    shape = np.array(grid.shape, float)
-    border = np.minimum(pts + 0.5, shape - 0.5 - pts).min(axis=1).clip(min=0.0)
-    blocked = np.argwhere(grid).astype(float)
-    if len(blocked) == 0:
-        return border
-    gap = np.maximum(np.abs(pts[:, None, :] - blocked[None, :, :]) - 0.5, 0.0)
-    return np.minimum(border, np.sqrt((gap**2).sum(axis=2)).min(axis=1))
 
 
 def roomy_cells(grid: np.ndarray, radius: float) -> np.ndarray:

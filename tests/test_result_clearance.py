@@ -15,27 +15,20 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pathcheck import brute_clearance
 from uavplan import astar, astar_many, clearance
 from uavplan.methods import improved_2d, traditional_2d
-from uavplan.methods.fusion import FusionConfig, global_plan, polyline_stages, run_fusion, segment_clearances
+from uavplan.methods.fusion import (
+    FusionConfig,
+    global_plan,
+    polyline_stages,
+    run_fusion,
+    segment_clearances,
+)
 from uavplan.methods.terrain_3d import aco, astar_adaptive, mission_3d, plan_3d, rrt
 
 SETTINGS = settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
 TOL = 1e-9
-
-
-def brute_clearance(grid: np.ndarray, path: np.ndarray, samples: int = 200) -> float:
-    """Exact distance of densely sampled path points to every blocked square and the outside."""
-    path = np.asarray(path, float)
-    t = np.linspace(0.0, 1.0, samples + 1)[:, None]
-    pts = path if len(path) == 1 else np.concatenate([a + t * (b - a) for a, b in zip(path[:-1], path[1:])])
-    shape = np.array(grid.shape, float)
-    border = np.minimum(pts + 0.5, shape - 0.5 - pts).min(axis=1).clip(min=0.0)
-    blocked = np.argwhere(grid).astype(float)
-    if len(blocked) == 0:
-        return float(border.min())
-    gap = np.maximum(np.abs(pts[:, None, :] - blocked[None, :, :]) - 0.5, 0.0)
-    return float(np.minimum(border, np.sqrt((gap**2).sum(axis=2)).min(axis=1)).min())
 
 
 def roomy(grid: np.ndarray, radius: float) -> list[tuple[int, ...]]:
@@ -54,7 +47,7 @@ def check(result, grid: np.ndarray, radius: float) -> None:
     exact = clearance(grid, result.path)
     assert result.min_clearance == exact
     assert exact >= radius - TOL
-    brute = brute_clearance(grid, result.path)
+    brute = brute_clearance(grid, result.path, samples=200)
     step = np.linalg.norm(np.diff(np.asarray(result.path, float), axis=0), axis=1).max(initial=0.0) / 200
     assert exact - TOL <= brute <= exact + step / 2 + 1e-6
 

@@ -2,7 +2,6 @@
 and jump-stressing grids under both corner rules, on the MovingAI benchmarks, with a radius, and
 its errors."""
 
-import heapq
 import math
 import warnings
 
@@ -36,34 +35,6 @@ with warnings.catch_warnings():
 SETTINGS = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 # Widths around the 64-bit words of the bit tables, and the 62-cell rounds of a scan.
 WIDTHS = [1, 2, 3, 61, 62, 63, 64, 65, 66, 126, 127, 128, 130]
-
-
-def dijkstra(grid, start, goal, corner_cutting):
-    """Optimal octile cost by Dijkstra over the 8 moves (heapq), inf if unreachable."""
-    nx, ny = grid.shape
-
-    def free(x, y):
-        return 0 <= x < nx and 0 <= y < ny and not grid[x, y]
-
-    dist = {start: 0.0}
-    heap = [(0.0, start)]
-    while heap:
-        d, (x, y) = heapq.heappop(heap)
-        if (x, y) == goal:
-            return d
-        if d > dist[(x, y)]:
-            continue
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                if (dx, dy) == (0, 0) or not free(x + dx, y + dy):
-                    continue
-                if dx and dy and not corner_cutting and not (free(x + dx, y) and free(x, y + dy)):
-                    continue
-                nd = d + (math.sqrt(2) if dx and dy else 1.0)
-                if nd < dist.get((x + dx, y + dy), math.inf):
-                    dist[(x + dx, y + dy)] = nd
-                    heapq.heappush(heap, (nd, (x + dx, y + dy)))
-    return math.inf
 
 
 @st.composite
@@ -123,7 +94,7 @@ def check_against_dijkstra(grid, start, goal, corner_cutting, algorithm):
     r = uavplan.shortest_path(grid, start, goal, corner_cutting=corner_cutting, algorithm=algorithm)
     assert r.algorithm == algorithm
     assert r.status == want.status
-    expected = dijkstra(grid, start, goal, corner_cutting)
+    expected = reference_cost(grid, start, goal, corner_cutting)
     if math.isinf(expected):
         assert r.status == "no_path" and len(r.path) == 0 and r.cost == math.inf
         assert "not reachable" in r.message
@@ -159,7 +130,7 @@ def test_open_lines_and_start_equals_goal(shape, corner_cutting):
     grid = np.zeros(shape, dtype=bool)
     goal = (shape[0] - 1, shape[1] - 1)
     r = uavplan.shortest_path(grid, (0, 0), goal, corner_cutting=corner_cutting)
-    assert r.cost == pytest.approx(dijkstra(grid, (0, 0), goal, corner_cutting), abs=1e-9)
+    assert r.cost == pytest.approx(reference_cost(grid, (0, 0), goal, corner_cutting), abs=1e-9)
     assert len(r.path) == max(shape) and r.algorithm == "jps"
     same = uavplan.shortest_path(grid, goal, goal, corner_cutting=corner_cutting)
     assert same.found and same.cost == 0.0 and same.path.tolist() == [list(goal)]

@@ -1,6 +1,5 @@
 """Cost proportional to the work: arrays read in any memory layout, searches on grids whose
 sides are not multiples of the search's 16x16 pages, and repeated queries on one grid."""
-import heapq
 import math
 
 import numpy as np
@@ -9,6 +8,7 @@ import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
+from pathcheck import reference_cost
 from uavplan import OccupancyGrid
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -60,31 +60,6 @@ def test_the_first_nan_is_named_in_index_order_whatever_the_layout(order):
     np.testing.assert_array_equal(OccupancyGrid(a, unknown="free").to_numpy(), np.zeros((30, 20)))
 
 
-def dijkstra(blocked, start, goal, corner_cutting):
-    """Reference cost over 8-connected moves (no corner cutting: both side cells free)."""
-    nx, ny = blocked.shape
-    dist = {start: 0.0}
-    heap = [(0.0, start)]
-    while heap:
-        d, (x, y) = heapq.heappop(heap)
-        if (x, y) == goal:
-            return d
-        if d > dist[(x, y)]:
-            continue
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                t = (x + dx, y + dy)
-                if (dx, dy) == (0, 0) or not (0 <= t[0] < nx and 0 <= t[1] < ny) or blocked[t]:
-                    continue
-                if dx and dy and not corner_cutting and (blocked[x + dx, y] or blocked[x, y + dy]):
-                    continue
-                nd = d + (math.sqrt(2) if dx and dy else 1.0)
-                if nd < dist.get(t, math.inf):
-                    dist[t] = nd
-                    heapq.heappush(heap, (nd, t))
-    return math.inf
-
-
 @pytest.mark.parametrize("shape", [(1, 1), (1, 50), (50, 1), (2, 2), (17, 33), (33, 17), (16, 16), (47, 31)])
 @pytest.mark.parametrize("corner_cutting", [False, True])
 def test_odd_shapes_find_the_optimum(shape, corner_cutting):
@@ -94,7 +69,7 @@ def test_odd_shapes_find_the_optimum(shape, corner_cutting):
     start, goal = (0, 0), (shape[0] - 1, shape[1] - 1)
     blocked[start] = blocked[goal] = False
     r = uavplan.astar(blocked, start, goal, corner_cutting=corner_cutting)
-    want = dijkstra(blocked, start, goal, corner_cutting)
+    want = reference_cost(blocked, start, goal, corner_cutting)
     if math.isinf(want):
         assert r.status == "no_path"
     else:

@@ -120,7 +120,7 @@ def time_parametrize(
     metres at most (default a twentieth of the distance to brake from ``max_speed``), each piece
     at constant acceleration. A path with fewer than two distinct points is a ValueError."""
     vehicle = _vehicle(vehicle)
-    cells, metres = _metres(path, cell_size, vertical_cell)
+    cells, metres, scale = _metres(path, cell_size, vertical_cell)
     if max_step is None:
         max_step = vehicle.max_speed**2 / (2.0 * vehicle.max_accel) / 20.0
     t, position, speed, velocity, acceleration, length, violations = _core.time_parametrize(
@@ -130,7 +130,6 @@ def time_parametrize(
         vehicle.min_speed if end_speed is None else real("end_speed", end_speed),
         positive("max_step", max_step),
     )
-    scale = _scale(cells.shape[1], cell_size, vertical_cell)
     sample_cells = position[:, : cells.shape[1]] / scale
     for a in (t, position, sample_cells, speed, velocity, acceleration):
         a.flags.writeable = False
@@ -168,7 +167,7 @@ def check(
     if isinstance(path_or_trajectory, Trajectory):
         metres, times = np.ascontiguousarray(path_or_trajectory.position), np.asarray(path_or_trajectory.t)
     else:
-        _, metres = _metres(path_or_trajectory, cell_size, vertical_cell)
+        _, metres, _ = _metres(path_or_trajectory, cell_size, vertical_cell)
         times = None if t is None else np.ascontiguousarray(np.asarray(t, dtype=np.float64))
     found = _core.check_limits(metres, vehicle._limits(), times)
     return tuple(LimitViolation(*v) for v in found)
@@ -186,10 +185,12 @@ def _scale(ndim: int, cell_size: float, vertical_cell: Optional[float]) -> np.nd
     return np.array([size, size, height][:ndim])
 
 
-def _metres(path: Any, cell_size: float, vertical_cell: Optional[float]) -> tuple[np.ndarray, np.ndarray]:
+def _metres(path: Any, cell_size: float, vertical_cell: Optional[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(cells, metres, metres per cell along each axis) of a path in cell units."""
     cells = np.asarray(getattr(path, "path", path), dtype=np.float64)
     if cells.ndim != 2 or cells.shape[1] not in (2, 3):
         raise ValueError(f"path: expected an (N, 2) or (N, 3) array of cell coordinates, got shape {cells.shape}")
     if len(cells) < 2:
         raise ValueError(f"path: a trajectory needs at least two points, got {len(cells)}")
-    return cells, np.ascontiguousarray(cells * _scale(cells.shape[1], cell_size, vertical_cell))
+    scale = _scale(cells.shape[1], cell_size, vertical_cell)
+    return cells, np.ascontiguousarray(cells * scale), scale

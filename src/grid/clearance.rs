@@ -297,6 +297,7 @@ pub fn inflate_to_squares(
 mod tests {
     use super::*;
     use crate::grid::test_grids::grid2;
+    use crate::grid::test_grids::random_grid;
     use proptest::prelude::*;
 
     /// Exact distance from `p` to the blocked cells and the outside, by scanning every cell.
@@ -413,15 +414,7 @@ mod tests {
                 } else {
                     vec![nx, ny]
                 };
-                let n: usize = shape.iter().product();
-                let mut s = seed | 1;
-                let flags = (0..n).map(|_| {
-                    s ^= s << 13;
-                    s ^= s >> 7;
-                    s ^= s << 17;
-                    s % 16 < density
-                });
-                OccupancyGrid::from_blocked(&shape, flags.collect::<Vec<_>>()).unwrap()
+                random_grid(&shape, density * 100 / 16, seed)
             },
         )
     }

@@ -21,9 +21,7 @@ pub(crate) fn random_walk(
     mut keep: impl FnMut(&OccupancyGrid, Option<[f64; 3]>, [f64; 3]) -> bool,
 ) -> (OccupancyGrid, Vec<[f64; 3]>) {
     let mut rng = crate::rng::Rng::new(seed);
-    let n: usize = shape.iter().product();
-    let flags: Vec<bool> = (0..n).map(|_| rng.next_u64() % 100 < percent).collect();
-    let grid = OccupancyGrid::from_blocked(shape, flags).expect("flags match the shape");
+    let grid = blocked_at_random(&mut rng, shape, percent);
     let dims = grid.dims();
     let mut walk: Vec<[f64; 3]> = vec![];
     for _ in 0..tries {
@@ -33,4 +31,15 @@ pub(crate) fn random_walk(
         }
     }
     (grid, walk)
+}
+
+/// A seeded random grid of `shape`, each cell blocked with probability `percent` / 100.
+pub(crate) fn random_grid(shape: &[usize], percent: u64, seed: u64) -> OccupancyGrid {
+    blocked_at_random(&mut crate::rng::Rng::new(seed), shape, percent)
+}
+
+fn blocked_at_random(rng: &mut crate::rng::Rng, shape: &[usize], percent: u64) -> OccupancyGrid {
+    let n: usize = shape.iter().product();
+    let flags: Vec<bool> = (0..n).map(|_| rng.next_u64() % 100 < percent).collect();
+    OccupancyGrid::from_blocked(shape, flags).expect("flags match the shape")
 }

@@ -184,6 +184,7 @@ mod tests {
     use crate::grid::clearance::{inflate_to_squares, path_clearance};
     use crate::grid::line_of_sight;
     use crate::grid::test_grids::grid2;
+    use crate::grid::test_grids::random_grid;
     use proptest::prelude::*;
 
     fn p2(x: f64, y: f64) -> [f64; 3] {
@@ -303,20 +304,6 @@ mod tests {
             }
         }
         out
-    }
-
-    fn random_grid(shape: &[usize], density: u64, seed: u64) -> OccupancyGrid {
-        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let n: usize = shape.iter().product();
-        let flags: Vec<bool> = (0..n)
-            .map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                s % 100 < density
-            })
-            .collect();
-        OccupancyGrid::from_blocked(shape, flags).unwrap()
     }
 
     fn check_guarantees(g: &OccupancyGrid, path: &[[f64; 3]], cc: bool) {

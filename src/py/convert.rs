@@ -201,6 +201,40 @@ pub fn prefixed(py: Python<'_>, what: &str, err: PyErr) -> PyErr {
     PyErr::from_type(err.get_type(py), format!("{what}: {}", err.value(py)))
 }
 
+/// The query pairs `(starts[i], goals[i])` of a many-query call; unequal lengths are a
+/// ValueError naming both.
+pub fn queries(
+    starts: &Bound<'_, PyAny>,
+    goals: &Bound<'_, PyAny>,
+) -> PyResult<Vec<(Vec<i64>, Vec<i64>)>> {
+    let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
+    if s.len() != t.len() {
+        return Err(PyValueError::new_err(format!(
+            "starts, goals: must have the same length, got {} starts and {} goals",
+            s.len(),
+            t.len()
+        )));
+    }
+    Ok(s.into_iter().zip(t).collect())
+}
+
+/// Each query's result converted by `convert`, its error prefixed with "query i" (keeping its
+/// exception type).
+pub fn per_query<'py, T, O>(
+    py: Python<'py>,
+    results: Vec<crate::error::Result<T>>,
+    convert: impl Fn(T) -> PyResult<O>,
+) -> PyResult<Vec<O>> {
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| match r {
+            Ok(o) => convert(o),
+            Err(e) => Err(prefixed(py, &format!("query {i}"), e.into())),
+        })
+        .collect()
+}
+
 pub fn type_name(v: &Bound<'_, PyAny>) -> String {
     v.get_type()
         .name()

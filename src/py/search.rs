@@ -1,6 +1,6 @@
 //! Bindings of the A* search: one query, or many in parallel, with the interpreter released and
 //! Ctrl-C able to stop them.
-use super::convert::{cell, cells, positive_count, prefixed, real, rows_array};
+use super::convert::{cell, per_query, positive_count, queries, real, rows_array};
 use super::grid::PyOccupancyGrid;
 use super::interrupt::detach;
 use crate::path::metrics;
@@ -180,14 +180,7 @@ pub fn search_many<'py>(
     radius: f64,
 ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
     let g = PyOccupancyGrid::coerce(grid)?;
-    let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
-    if s.len() != t.len() {
-        return Err(PyValueError::new_err(format!(
-            "starts, goals: must have the same length, got {} starts and {} goals",
-            s.len(),
-            t.len()
-        )));
-    }
+    let queries = queries(starts, goals)?;
     let opts = SearchKeywords {
         heuristic,
         weighting,
@@ -204,17 +197,9 @@ pub fn search_many<'py>(
     .options()?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
     let results = detach(py, |stop| {
         RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?
             .astar_many(&queries, &opts, pool, stop)
     })?;
-    results
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| match r {
-            Ok(o) => outcome(py, o, grid.ndim()),
-            Err(e) => Err(prefixed(py, &format!("query {i}"), e.into())),
-        })
-        .collect()
+    per_query(py, results, |o| outcome(py, o, grid.ndim()))
 }

@@ -1,10 +1,9 @@
 //! Bindings of `shortest_path`: one query, or many in parallel, with the interpreter released.
-use super::convert::{cell, cells, positive_count, prefixed, rows_array};
+use super::convert::{cell, per_query, positive_count, queries, rows_array};
 use super::grid::PyOccupancyGrid;
 use super::interrupt::detach;
 use super::search::outcome;
 use crate::search::{Algorithm, PathOptions, RadiusGrid, ShortestPath};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -70,28 +69,13 @@ pub fn shortest_path_many<'py>(
     radius: f64,
 ) -> PyResult<Vec<Bound<'py, PyTuple>>> {
     let g = PyOccupancyGrid::coerce(grid)?;
-    let (s, t) = (cells("starts", starts)?, cells("goals", goals)?);
-    if s.len() != t.len() {
-        return Err(PyValueError::new_err(format!(
-            "starts, goals: must have the same length, got {} starts and {} goals",
-            s.len(),
-            t.len()
-        )));
-    }
+    let queries = queries(starts, goals)?;
     let opts = options(algorithm, corner_cutting, max_expansions)?;
     let inner = g.get();
     let (grid, pool) = (&*inner.grid, &*inner.pool);
-    let queries: Vec<(Vec<i64>, Vec<i64>)> = s.into_iter().zip(t).collect();
     let results = detach(py, |stop| {
         RadiusGrid::new(grid, radius, opts.corner_cutting, stop)?
             .shortest_path_many(&queries, &opts, pool, stop)
     })?;
-    results
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| match r {
-            Ok(o) => converted(py, o, grid.ndim()),
-            Err(e) => Err(prefixed(py, &format!("query {i}"), e.into())),
-        })
-        .collect()
+    per_query(py, results, |o| converted(py, o, grid.ndim()))
 }

@@ -321,6 +321,7 @@ fn run<const THREE: bool>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::test_grids::random_grid;
 
     fn run(grid: &OccupancyGrid, s: &[i64], g: &[i64], o: SearchOptions) -> SearchOutcome {
         astar(
@@ -382,21 +383,6 @@ mod tests {
             }
         }
         dist[id(g)]
-    }
-
-    fn random_grid(shape: &[usize], density: u64, seed: u64) -> OccupancyGrid {
-        let mut x = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407)
-            | 1;
-        let n: usize = shape.iter().product();
-        let flags = (0..n).map(|_| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x % 100 < density
-        });
-        OccupancyGrid::from_blocked(shape, flags.collect::<Vec<_>>()).unwrap()
     }
 
     #[test]

@@ -414,21 +414,9 @@ fn cells_between(jumps: &[[usize; 3]]) -> Vec<[usize; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::test_grids::random_grid;
     use crate::search::{astar, SearchOptions};
     use proptest::prelude::*;
-
-    fn random_grid(nx: usize, ny: usize, density: u64, seed: u64) -> OccupancyGrid {
-        let mut s = seed | 1;
-        let flags: Vec<bool> = (0..nx * ny)
-            .map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                s % 100 < density
-            })
-            .collect();
-        OccupancyGrid::from_blocked(&[nx, ny], flags).unwrap()
-    }
 
     /// Whether `path` is a walk of legal moves over free cells, and its cost.
     fn walk_cost(grid: &OccupancyGrid, path: &[[usize; 3]], cc: bool) -> Option<f64> {
@@ -464,7 +452,7 @@ mod tests {
             cc in any::<bool>(),
             ends in any::<[u64; 2]>(),
         ) {
-            let grid = random_grid(nx, ny, density, seed);
+            let grid = random_grid(&[nx, ny], density, seed);
             let free: Vec<[i64; 2]> = (0..nx * ny)
                 .map(|i| [(i / ny) as i64, (i % ny) as i64])
                 .filter(|p| !grid.is_blocked([p[0], p[1], 0]))

@@ -136,10 +136,24 @@ impl<'g> RadiusGrid<'g> {
         pool: &WorkspacePool,
         stop: &Interrupt,
     ) -> Result<Vec<Result<SearchOutcome>>> {
+        self.each_query(queries, pool, stop, |s, g, ws| {
+            self.astar(s, g, options, ws, stop)
+        })
+    }
+
+    /// `search(start, goal, workspace)` for every query in parallel on all cores, each with a
+    /// workspace of `pool`; every result is discarded when `stop` interrupts the run.
+    pub(crate) fn each_query<T: Send>(
+        &self,
+        queries: &[(Vec<i64>, Vec<i64>)],
+        pool: &WorkspacePool,
+        stop: &Interrupt,
+        search: impl Fn(&[i64], &[i64], &mut Workspace) -> Result<T> + Sync,
+    ) -> Result<Vec<Result<T>>> {
         let results: Vec<_> = stop.join(|| {
             queries
                 .par_iter()
-                .map(|(s, g)| pool.with(self.grid, |ws| self.astar(s, g, options, ws, stop)))
+                .map(|(s, g)| pool.with(self.grid, |ws| search(s, g, ws)))
                 .collect()
         });
         stop.check()?;
@@ -152,6 +166,7 @@ mod tests {
     use super::*;
     use crate::grid::clearance::path_clearance;
     use crate::grid::test_grids::grid2;
+    use crate::grid::test_grids::random_grid;
     use crate::search::SearchStatus;
     use proptest::prelude::*;
 
@@ -246,14 +261,7 @@ mod tests {
         ) {
             let shape: Vec<usize> = if three_d { vec![9, 8, 7] } else { vec![16, 13] };
             let n: usize = shape.iter().product();
-            let mut s = seed | 1;
-            let flags: Vec<bool> = (0..n).map(|_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                s % 16 < density
-            }).collect();
-            let g = OccupancyGrid::from_blocked(&shape, flags).unwrap();
+            let g = random_grid(&shape, density * 100 / 16, seed);
             let rg = RadiusGrid::new(&g, radius, false, &Interrupt::never()).unwrap();
             let free: Vec<[i64; 3]> = (0..n)
                 .map(|i| {

@@ -8,7 +8,6 @@ use crate::error::{CoreError, Result};
 use crate::grid::OccupancyGrid;
 use crate::interrupt::Interrupt;
 use crate::invalid;
-use rayon::prelude::*;
 use std::str::FromStr;
 
 /// Which search `shortest_path` runs; `Auto` picks jump-point search where it is exact.
@@ -131,18 +130,9 @@ impl RadiusGrid<'_> {
         pool: &WorkspacePool,
         stop: &Interrupt,
     ) -> Result<Vec<Result<ShortestPath>>> {
-        let results: Vec<_> = stop.join(|| {
-            queries
-                .par_iter()
-                .map(|(s, g)| {
-                    pool.with(self.planning(), |ws| {
-                        self.shortest_path(s, g, options, ws, stop)
-                    })
-                })
-                .collect()
-        });
-        stop.check()?;
-        Ok(results)
+        self.each_query(queries, pool, stop, |s, g, ws| {
+            self.shortest_path(s, g, options, ws, stop)
+        })
     }
 }
 

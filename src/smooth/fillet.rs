@@ -70,11 +70,16 @@ pub fn fillet(
     };
     let p: Vec<Vector3<f64>> = corners.iter().map(|&i| pts[i]).collect();
     let n = p.len();
+    // Per corner: the unit legs in and out and the turn between them (none at the ends).
+    let legs: Vec<(Vector3<f64>, Vector3<f64>, f64)> = (1..n.saturating_sub(1))
+        .map(|i| {
+            let (u, w) = ((p[i] - p[i - 1]).normalize(), (p[i + 1] - p[i]).normalize());
+            (u, w, u.dot(&w).clamp(-1.0, 1.0).acos())
+        })
+        .collect();
     // Tangent length of each corner (0 at the ends).
     let mut need = vec![0.0; n];
-    for i in 1..n.saturating_sub(1) {
-        let (u, w) = ((p[i] - p[i - 1]).normalize(), (p[i + 1] - p[i]).normalize());
-        let turn = u.dot(&w).clamp(-1.0, 1.0).acos();
+    for (i, &(_, _, turn)) in (1..).zip(&legs) {
         if turn >= PI - 1e-9 {
             return Ok(fallback(
                 format!("waypoint {i} turns back: no arc of curvature {max_curvature} rounds it"),
@@ -99,10 +104,8 @@ pub fn fillet(
     }
     let mut points = vec![p[0].into()];
     let mut chords: Vec<f64> = Vec::new();
-    for i in 1..n.saturating_sub(1) {
+    for (i, &(u, w, turn)) in (1..).zip(&legs) {
         stop.check()?;
-        let (u, w) = ((p[i] - p[i - 1]).normalize(), (p[i + 1] - p[i]).normalize());
-        let turn = u.dot(&w).clamp(-1.0, 1.0).acos();
         let a = p[i] - u * need[i];
         points.push(a.into());
         chords.push(0.0);
