@@ -9,20 +9,45 @@ use crate::memory;
 
 /// Lines of free-cell bits in padded coordinates (the blocked border included), each with a zero
 /// guard word before and after it, so that a 64-cell window read from 64 cells before a line's
-/// start up to its end needs no bounds cases.
+/// start up to its end needs no bounds cases. Stored as little-endian bytes (cell p of a line is
+/// bit p % 8 of byte p / 8 + 8), so that one unaligned 64-bit load at any cell reads the 57 cells
+/// from there on (`span`) or back from there (`span_back`), as warthog's block scans do.
 #[derive(Debug, Clone)]
 pub struct BitLines {
-    words: usize,
-    data: Vec<u64>,
+    /// Bytes per line: 8 per 64 cells and a guard word at each end.
+    stride: usize,
+    data: Vec<u8>,
 }
+
+/// Cells that one unaligned load (`BitLines::span`, `BitLines::span_back`) reads.
+pub const SPAN: u32 = 57;
 
 impl BitLines {
     fn new(lines: usize, len: usize) -> Result<Self> {
-        let words = len.div_ceil(64) + 2;
+        let stride = 8 * (len.div_ceil(64) + 2);
         Ok(Self {
-            words,
-            data: memory::filled("bit tables", lines * words, 0)?,
+            stride,
+            data: memory::filled("bit tables", lines * stride, 0)?,
         })
+    }
+
+    /// The 8 bytes from byte `at` as a little-endian word.
+    #[inline(always)]
+    fn load(&self, at: usize) -> u64 {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&self.data[at..at + 8]);
+        u64::from_le_bytes(b)
+    }
+
+    /// Stores word `w` (cells `64 * w - 64..64 * w`) of `line`.
+    fn store(&mut self, line: usize, w: usize, word: u64) {
+        let at = line * self.stride + 8 * w;
+        self.data[at..at + 8].copy_from_slice(&word.to_le_bytes());
+    }
+
+    /// Word `w` of `line` (the front guard is word 0).
+    fn word(&self, line: usize, w: usize) -> u64 {
+        self.load(line * self.stride + 8 * w)
     }
 
     /// Bits of cells `base..base + 64` of `line` (bit i = cell base + i; 0 = blocked), for
@@ -30,8 +55,9 @@ impl BitLines {
     #[inline]
     pub fn window(&self, line: usize, base: isize) -> u64 {
         let b = (base + 64) as usize;
-        let (w, s) = (line * self.words + b / 64, b % 64);
-        (self.data[w] >> s) | ((self.data[w + 1] << 1) << (63 - s))
+        let at = line * self.stride + b / 64 * 8;
+        let s = b % 64;
+        (self.load(at) >> s) | ((self.load(at + 8) << 1) << (63 - s))
     }
 
     /// Bits of cells `top, top - 1, .., top - 63` of `line` (bit i = cell top - i), for
@@ -41,8 +67,31 @@ impl BitLines {
         self.window(line, top - 63).reverse_bits()
     }
 
+    /// One load: bits of cells `base..base + SPAN` of `line` (bit i = cell base + i); a bit
+    /// above those is that cell's or clear. For `-64 <= base < len`.
+    #[inline(always)]
+    pub fn span(&self, line: usize, base: isize) -> u64 {
+        let b = (base + 64) as usize;
+        self.load(line * self.stride + b / 8) >> (b % 8)
+    }
+
+    /// One load: bits of cells `top, top - 1, .., top - SPAN + 1` of `line` from the top down
+    /// (bit 63 - i = cell top - i, so `leading_zeros` counts cells back from `top`); a bit below
+    /// those is that cell's or clear. For `0 <= top < len + 64`.
+    #[inline(always)]
+    pub fn span_back(&self, line: usize, top: isize) -> u64 {
+        let b = (top + 64) as usize;
+        self.load(line * self.stride + b / 8 - 7) << (7 - b % 8)
+    }
+
+    /// Cells `at - 1, at, at + 1` of `line` as bits 0, 1, 2, for `-63 <= at < len + 63`.
+    #[inline(always)]
+    pub fn three(&self, line: usize, at: isize) -> u8 {
+        (self.span(line, at - 1) & 7) as u8
+    }
+
     pub fn bytes(&self) -> usize {
-        self.data.len() * 8
+        self.data.len()
     }
 }
 
@@ -91,21 +140,22 @@ impl BitTables {
                     *u |= free << ybit;
                 }
                 if three {
-                    let line = (x * py + y) * stacks.words;
+                    let line = x * py + y;
                     for (k, chunk) in column.chunks(64).enumerate() {
                         let mut word = 0u64;
                         for (i, &c) in chunk.iter().enumerate() {
                             word |= u64::from(c == 0) << i;
                         }
-                        stacks.data[line + k + 1] = word;
+                        stacks.store(line, k + 1, word);
                     }
                     if (1..px - 1).contains(&x) && (1..py - 1).contains(&y) {
                         // Free cells followed by a blocked one (the guard word after the line
                         // reads blocked), less the last inner cell before the border.
-                        let words = &stacks.data[line + 1..line + stacks.words];
-                        let starts: u32 = words
-                            .windows(2)
-                            .map(|w| (w[0] & !((w[0] >> 1) | (w[1] << 63))).count_ones())
+                        let starts: u32 = (1..stacks.stride / 8 - 1)
+                            .map(|w| {
+                                let (a, b) = (stacks.word(line, w), stacks.word(line, w + 1));
+                                (a & !((a >> 1) | (b << 63))).count_ones()
+                            })
                             .sum();
                         z_runs += starts as usize - usize::from(column[pz - 2] == 0);
                     }
@@ -113,14 +163,14 @@ impl BitTables {
                 if ybit == 63 || y + 1 == py {
                     let w = y / 64 + 1;
                     for (z, u) in up.iter_mut().enumerate() {
-                        columns.data[(x * pz + z) * columns.words + w] = std::mem::take(u);
+                        columns.store(x * pz + z, w, std::mem::take(u));
                     }
                 }
             }
             if xbit == 63 || x + 1 == px {
                 let w = x / 64 + 1;
                 for (line, acc) in across.iter_mut().enumerate() {
-                    rows.data[line * rows.words + w] = std::mem::take(acc);
+                    rows.store(line, w, std::mem::take(acc));
                 }
             }
         }
@@ -173,6 +223,23 @@ mod tests {
                     );
                     let top = base.max(0);
                     assert_eq!(back >> i & 1 == 1, free(top - i, y), "back {top} {i}");
+                }
+                let one = t.rows.span(y, base);
+                let top = base + 64;
+                let one_back = t.rows.span_back(y, top);
+                for i in 0..64isize {
+                    let (got, back) = (one >> i & 1 == 1, one_back >> (63 - i) & 1 == 1);
+                    if i < SPAN as isize {
+                        assert_eq!(got, free(base + i, y), "span y {y} base {base} i {i}");
+                        assert_eq!(back, free(top - i, y), "span_back {top} {i}");
+                    } else {
+                        assert!(!got || free(base + i, y), "span y {y} base {base} i {i}");
+                        assert!(!back || free(top - i, y), "span_back {top} {i}");
+                    }
+                }
+                let three = t.rows.three(y, base + 1);
+                for i in 0..8isize {
+                    assert_eq!(three >> i & 1 == 1, i < 3 && free(base + i, y), "three");
                 }
             }
         }

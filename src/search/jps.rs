@@ -15,7 +15,7 @@ use super::open_list::OpenList;
 use super::status::SearchStatus;
 use super::workspace::{PagedNodes, Workspace, NO_PARENT, PATH};
 use crate::error::Result;
-use crate::grid::bit_rows::{BitLines, BitTables};
+use crate::grid::bit_rows::{BitLines, BitTables, SPAN};
 use crate::grid::{CostModel, OccupancyGrid};
 use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
@@ -105,7 +105,7 @@ pub(super) fn jump_2d(
     };
     let from = (s[0] as isize + 1, s[1] as isize + 1);
     let budget = options.max_expansions.unwrap_or(u64::MAX);
-    let (nodes, open) = ws.prepare(grid)?;
+    let (nodes, open) = ws.prepare_linked(grid)?;
     let mut out = run(&map, from, budget, nodes, open, stop)?;
     out.outcome.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
@@ -216,13 +216,14 @@ impl Map<'_> {
     }
 
     /// A straight jump along `line` of the free and plain tables from position `from` in
-    /// direction `step` (+-1), 62 cells per round: a dead end at the first blocked cell of the
-    /// line, a jump point at the first cell that is not plain or has a forced neighbour in the
-    /// lines beside it, or `target` (when `on_line`) if it comes first.
+    /// direction `step` (+-1), 55 cells per round, each row read with one unaligned load
+    /// (`BitLines::span`, `span_back`: no bit reversal backwards): a dead end at the first
+    /// blocked cell of the line, a jump point at the first cell that is not plain or has a
+    /// forced neighbour in the lines beside it, or `target` (when `on_line`) if it comes first.
     #[inline]
     fn jump_line(
         &self,
-        (table, plain): (&BitLines, &BitLines),
+        tables: (&BitLines, &BitLines),
         line: isize,
         from: isize,
         step: isize,
@@ -235,34 +236,76 @@ impl Map<'_> {
         } else {
             isize::MAX
         };
-        let l = line as usize;
+        if step > 0 {
+            self.scan::<true>(tables, line as usize, from, target)
+        } else {
+            self.scan::<false>(tables, line as usize, from, target)
+        }
+    }
+
+    /// `jump_line` forwards (`FWD`: bit i of a read is the cell i ahead) or backwards (bit
+    /// 63 - i is), `target` cells ahead or `isize::MAX`.
+    #[inline(always)]
+    fn scan<const FWD: bool>(
+        &self,
+        (table, plain): (&BitLines, &BitLines),
+        l: usize,
+        from: isize,
+        target: isize,
+    ) -> Option<isize> {
+        // Cells 1..=ROUND ahead are tested per round; a read covers 0..SPAN, and the forced
+        // test of cell i reads cell i - 1 (no corner cutting) or i + 1 (corner cutting).
+        const ROUND: isize = SPAN as isize - 2;
+        let mask = if FWD {
+            ((1u64 << ROUND) - 1) << 1
+        } else {
+            ((1u64 << ROUND) - 1) << (63 - ROUND)
+        };
+        let read = |t: &BitLines, l: usize, at: isize| {
+            if FWD {
+                t.span(l, at)
+            } else {
+                t.span_back(l, at)
+            }
+        };
         let mut dist = 0isize;
         loop {
-            let read = |table: &BitLines, l: usize| {
-                if step > 0 {
-                    table.window(l, from + dist)
-                } else {
-                    table.window_back(l, from - dist)
-                }
-            };
+            let at = if FWD { from + dist } else { from - dist };
             // Plain and free: a cost grid's uniform cells may be blocked in an inflation.
-            let m = read(plain, l) & read(table, l);
-            let (a, b) = (read(table, l - 1), read(table, l + 1));
-            let forced = if self.corner_cutting {
-                (!a & (a >> 1)) | (!b & (b >> 1))
+            let free = read(table, l, at);
+            let m = if self.weights.is_some() {
+                read(plain, l, at) & free
             } else {
-                ((!a << 1) & a) | ((!b << 1) & b)
+                free
             };
-            let stop = (forced | !m) & 0x7FFF_FFFF_FFFF_FFFE;
+            let (a, b) = (read(table, l - 1, at), read(table, l + 1, at));
+            // Forced: a side cell free after a blocked one (no corner cutting), or blocked
+            // before a free one (corner cutting), in the direction of travel.
+            let forced = match (FWD, self.corner_cutting) {
+                (true, false) => ((!a << 1) & a) | ((!b << 1) & b),
+                (true, true) => (!a & (a >> 1)) | (!b & (b >> 1)),
+                (false, false) => ((!a >> 1) & a) | ((!b >> 1) & b),
+                (false, true) => (!a & (a << 1)) | (!b & (b << 1)),
+            };
+            let stop = (forced | !m) & mask;
             if stop != 0 {
-                let k = stop.trailing_zeros();
-                let at = dist + k as isize;
-                if target <= at {
+                let k = if FWD {
+                    stop.trailing_zeros()
+                } else {
+                    stop.leading_zeros()
+                };
+                let hit = dist + k as isize;
+                if target <= hit {
                     return Some(target);
                 }
-                return (read(table, l) >> k & 1 == 1).then_some(at);
+                let open = if FWD {
+                    free >> k & 1 == 1
+                } else {
+                    free << k >> 63 == 1
+                };
+                return open.then_some(hit);
             }
-            dist += 62;
+            dist += ROUND;
             if target <= dist {
                 return Some(target);
             }
@@ -298,6 +341,51 @@ impl Map<'_> {
             }
             if self.jump((x, y), (dx, 0)).is_some() || self.jump((x, y), (0, dy)).is_some() {
                 return Some(k);
+            }
+        }
+    }
+
+    /// A diagonal jump that handles its jump points in place (warthog's `jps2`): at each cell
+    /// `D` of the walk whose straight jumps find something, those jump points are generated
+    /// through `emit(cell, direction, cost from the start of the walk)` and the walk goes on, so
+    /// `D` itself is neither pushed nor expanded (its expansion would be those straight jumps
+    /// and this walk). `D` is emitted itself only where it has more successors: the goal, a
+    /// forced neighbour (corner cutting). Returns whether `emit` said stop (the goal).
+    fn walk_diagonal(
+        &self,
+        (mut x, mut y): (isize, isize),
+        (dx, dy): (isize, isize),
+        mut emit: impl FnMut((isize, isize), usize, f64) -> Result<bool>,
+    ) -> Result<bool> {
+        let (diagonal, across, along) =
+            (dir_index((dx, dy)), dir_index((dx, 0)), dir_index((0, dy)));
+        let mut k = 0;
+        loop {
+            let (nx, ny) = (x + dx, y + dy);
+            if self.blocked(nx, ny)
+                || (!self.corner_cutting && (self.blocked(nx, y) || self.blocked(x, ny)))
+            {
+                return Ok(false);
+            }
+            (x, y) = (nx, ny);
+            k += 1;
+            let walked = k as f64 * SQRT_2;
+            if (x, y) == self.goal
+                || (self.corner_cutting
+                    && ((self.blocked(x - dx, y) && !self.blocked(x - dx, y + dy))
+                        || (self.blocked(x, y - dy) && !self.blocked(x + dx, y - dy))))
+            {
+                return emit((x, y), diagonal, walked);
+            }
+            if let Some(m) = self.jump((x, y), (dx, 0)) {
+                if emit((x + dx * m, y), across, walked + m as f64)? {
+                    return Ok(true);
+                }
+            }
+            if let Some(m) = self.jump((x, y), (0, dy)) {
+                if emit((x, y + dy * m), along, walked + m as f64)? {
+                    return Ok(true);
+                }
             }
         }
     }
@@ -375,26 +463,47 @@ fn run(
             break;
         }
         let mut dirs = map.successors(at, arrived);
-        while dirs != 0 {
-            let dir = dirs.trailing_zeros() as usize;
-            dirs &= dirs - 1;
-            let d = DIRS[dir];
-            let Some(k) = map.jump(at, d) else {
-                continue;
-            };
-            let to = (at.0 + d.0 * k, at.1 + d.1 * k);
+        // Offers `to`, reached in direction `dir` at `cost` from here; true when it is the goal
+        // of an unweighted search, which then stops: its jump is a straight or diagonal-then-
+        // straight walk, so its cost is the octile distance and the goal's f equals this node's,
+        // the lowest in the list (the heuristic is consistent), so that g is optimal.
+        let mut offer = |to: (isize, isize), dir: usize, cost: f64| -> Result<bool> {
             let idx = map.index(to);
-            let ng = g + map.jump_cost(here, idx, d, k);
+            let ng = g + cost;
             let nslot = nodes.slot(q(to))?;
             // Closed records hold a negative g, so this also skips them.
             let old = nodes.g(nslot);
             if ng >= *old {
-                continue;
+                return Ok(false);
             }
             *old = ng;
             *nodes.parent(nslot) = dir as u8;
-            open.push(OpenEntry::new(ng + map.h(to), idx, nslot))?;
+            *nodes.link(nslot) = slot as u32;
             generated += 1;
+            if idx == goal_idx && map.weights.is_none() {
+                return Ok(true);
+            }
+            open.push(OpenEntry::new(ng + map.h(to), idx, nslot))?;
+            Ok(false)
+        };
+        let mut reached = false;
+        while dirs != 0 && !reached {
+            let dir = dirs.trailing_zeros() as usize;
+            dirs &= dirs - 1;
+            let d = DIRS[dir];
+            if d.0 != 0 && d.1 != 0 && map.weights.is_none() {
+                reached = map.walk_diagonal(at, d, &mut offer)?;
+                continue;
+            }
+            let Some(k) = map.jump(at, d) else {
+                continue;
+            };
+            let to = (at.0 + d.0 * k, at.1 + d.1 * k);
+            reached = offer(to, dir, map.jump_cost(here, map.index(to), d, k))?;
+        }
+        if reached {
+            status = SearchStatus::Found;
+            break;
         }
     }
     let memory_bytes = nodes.bytes() + open.capacity_bytes();
@@ -419,20 +528,38 @@ fn run(
     })
 }
 
-/// The jump points from start to goal (unpadded) and the goal's cost.
+/// The jump points from start to goal (unpadded) and the goal's cost, read off the parent
+/// links.
 fn jump_chain(map: &Map<'_>, nodes: &mut PagedNodes) -> Result<(Vec<[usize; 3]>, f64)> {
-    let goal = [map.goal.0 as u32, map.goal.1 as u32, 0];
-    let index = |q: [u32; 3]| map.index((q[0] as isize, q[1] as isize));
-    chain_back_by(
-        nodes,
-        goal,
-        [1, 1, 0],
-        |dir| {
-            let (dx, dy) = DIRS[dir as usize];
-            [dx, dy, 0]
-        },
-        |back, at, dir, k| map.jump_cost(index(back), index(at), DIRS[dir as usize], k),
-    )
+    let unpad = |q: [u32; 3]| [q[0] as usize - 1, q[1] as usize - 1, 0];
+    let mut slot = nodes.slot([map.goal.0 as u32, map.goal.1 as u32, 0])?;
+    let cost = nodes.cost(slot);
+    let mut chain = Vec::new();
+    let mut at = unpad(nodes.coords(slot));
+    memory::push(PATH, &mut chain, at)?;
+    while *nodes.parent(slot) != NO_PARENT {
+        slot = *nodes.link(slot) as usize;
+        let back = unpad(nodes.coords(slot));
+        // A jump point generated in place is reached diagonally first, then straight: the turn
+        // is min(|dx|, |dy|) diagonal moves from its parent.
+        let (dx, dy) = (
+            at[0] as isize - back[0] as isize,
+            at[1] as isize - back[1] as isize,
+        );
+        let k = dx.abs().min(dy.abs());
+        if k != 0 && dx.abs() != dy.abs() {
+            let turn = [
+                (back[0] as isize + k * dx.signum()) as usize,
+                (back[1] as isize + k * dy.signum()) as usize,
+                0,
+            ];
+            memory::push(PATH, &mut chain, turn)?;
+        }
+        memory::push(PATH, &mut chain, back)?;
+        at = back;
+    }
+    chain.reverse();
+    Ok((chain, cost))
 }
 
 /// The jump points from the start to `goal` (padded coordinates; `pad` is taken off the
@@ -589,7 +716,8 @@ mod tests {
         let r = jps(&grid, &[299, 0], &[0, 0], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!((r.outcome.cost, r.outcome.path.len()), (299.0, 300));
         assert_eq!(r.jump_points, vec![[299, 0, 0], [0, 0, 0]]);
-        assert_eq!(r.outcome.expanded, 2);
+        // The start's jump generates the goal, which ends the search.
+        assert_eq!(r.outcome.expanded, 1);
         let tall = OccupancyGrid::empty(&[1, 200]).unwrap();
         let r = jps(&tall, &[0, 3], &[0, 199], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!(r.outcome.cost, 196.0);

@@ -77,6 +77,10 @@ pub(crate) struct OpenList<E: Copy + Keyed> {
     low: BinaryHeap<Low<E>>,
     seq: u64,
     buckets: Vec<Vec<E>>,
+    /// One past the highest bucket pushed to since the reset: buckets below `current` are empty
+    /// (spent), so a reset clears `current..high` and costs what the search pushed, not every
+    /// bucket an earlier, longer search allocated.
+    high: usize,
     overflow: Vec<E>,
     pending: usize,
     /// Whether the levels hold bucket `current` (else it waits in `buckets`, unsorted).
@@ -93,6 +97,7 @@ impl<E: Copy + Keyed> Default for OpenList<E> {
             low: BinaryHeap::new(),
             seq: 0,
             buckets: Vec::new(),
+            high: 0,
             overflow: Vec::new(),
             pending: 0,
             loaded: true,
@@ -108,9 +113,11 @@ impl<E: Copy + Keyed> OpenList<E> {
             v.clear();
             self.spare.push(v);
         }
-        for b in &mut self.buckets {
+        let high = self.high.min(self.buckets.len());
+        for b in &mut self.buckets[self.current.min(high)..high] {
             b.clear();
         }
+        self.high = 0;
         self.low.clear();
         self.overflow.clear();
         self.base = base;
@@ -159,6 +166,7 @@ impl<E: Copy + Keyed> OpenList<E> {
         room(v)?;
         v.push(e);
         self.pending += 1;
+        self.high = self.high.max(b + 1);
         Ok(())
     }
 
@@ -170,6 +178,7 @@ impl<E: Copy + Keyed> OpenList<E> {
         let held: usize = self.levels.iter().map(|(_, v)| v.len()).sum();
         memory::reserve(WHAT, self.bucket(self.current)?, held)?;
         self.loaded = false;
+        self.high = self.high.max(self.current + 1);
         while let Some((_, mut v)) = self.levels.pop() {
             self.pending += v.len();
             self.buckets[self.current].append(&mut v);
@@ -453,6 +462,29 @@ mod tests {
             }
             assert_eq!(list.pop().unwrap(), None);
         }
+    }
+
+    /// A reset empties the list even when buckets far above the last pop still hold entries
+    /// (it clears only the buckets pushed to since the previous reset).
+    #[test]
+    fn a_reset_after_a_long_search_leaves_nothing() {
+        let mut list: OpenList<Rev> = OpenList::default();
+        for round in 0..3u64 {
+            list.reset(0.0);
+            for k in 0..5000u64 {
+                list.push(Rev(std::cmp::Reverse(k * 16 + round))).unwrap();
+            }
+            for k in 0..10u64 {
+                assert_eq!(
+                    list.pop().unwrap(),
+                    Some(Rev(std::cmp::Reverse(k * 16 + round)))
+                );
+            }
+        }
+        list.reset(0.0);
+        list.push(Rev(std::cmp::Reverse(3))).unwrap();
+        assert_eq!(list.pop().unwrap(), Some(Rev(std::cmp::Reverse(3))));
+        assert_eq!(list.pop().unwrap(), None);
     }
 
     #[test]

@@ -23,7 +23,11 @@ const CHUNK: usize = 1 << CHUNK_BITS;
 
 /// Node records in pages of `1 << bits` cells, one page per tile (2D) or brick (3D) of the
 /// padded grid. A record is g (its sign bit set once the node is closed, so that one comparison
-/// `new_g >= g` rejects both closed and not-improved neighbours) and the move it was reached by.
+/// `new_g >= g` rejects both closed and not-improved neighbours), the move it was reached by,
+/// optionally the slot of its parent (`link`, for jump-point search: the chain back is read
+/// off the links) and the number of the search that wrote it: a record of an earlier search
+/// reads as unreached, so a reset is one increment (warthog's stamped search nodes) and pages
+/// stay mapped between searches (freed by `trim`).
 /// The page table has two levels, a directory over chunks of `CHUNK` tiles and the chunks a
 /// search touched, so that a short query on a huge grid pays for neither a record nor a table
 /// entry per tile (a 20000^2 grid has 1.6 million tiles, a 6.3 MB flat table).
@@ -36,16 +40,22 @@ pub(crate) struct PagedNodes {
     directory: Vec<u32>,
     /// The touched chunks' entries: per tile its page, or `NO_PAGE`.
     table: Vec<u32>,
-    touched: Vec<u32>,
     /// Padded coordinates of each page's first cell.
     origin: Vec<[u32; 3]>,
     g: Vec<f64>,
     parent: Vec<u8>,
+    link: Vec<u32>,
+    stamp: Vec<u32>,
+    /// The current search's number (never 0, the stamp of a fresh record).
+    search: u32,
+    /// Whether this search keeps parent links.
+    linked: bool,
 }
 
 impl PagedNodes {
-    /// Prepares for a search on a grid of padded shape `padded`, dropping the previous pages.
-    fn reset(&mut self, padded: [usize; 3]) -> Result<()> {
+    /// Prepares for a search on a grid of padded shape `padded` (with parent links when
+    /// `linked`): records of earlier searches read as unreached from now on.
+    fn reset(&mut self, padded: [usize; 3], linked: bool) -> Result<()> {
         if self.shape != padded || self.directory.is_empty() {
             self.shape = padded;
             self.shift = if padded[2] == 1 { [4, 4, 0] } else { [3, 3, 3] };
@@ -55,16 +65,23 @@ impl PagedNodes {
             self.directory = Vec::new();
             self.directory = memory::filled("search pages", chunks, NO_PAGE)?;
             self.table.clear();
-            self.touched.clear();
+            self.origin.clear();
+            self.g.clear();
+            self.parent.clear();
+            self.link.clear();
+            self.stamp.clear();
         }
-        for &t in &self.touched {
-            let entry = self.entry(t as usize);
-            self.table[entry] = NO_PAGE;
+        if linked && self.link.len() < self.g.len() {
+            let more = self.g.len() - self.link.len();
+            memory::reserve("search nodes", &mut self.link, more)?;
+            self.link.resize(self.g.len(), 0);
         }
-        self.touched.clear();
-        self.origin.clear();
-        self.g.clear();
-        self.parent.clear();
+        self.linked = linked;
+        self.search = self.search.wrapping_add(1);
+        if self.search == 0 {
+            self.stamp.fill(0);
+            self.search = 1;
+        }
         Ok(())
     }
 
@@ -93,7 +110,19 @@ impl PagedNodes {
         }
         let m = s.map(|b| (1u32 << b) - 1);
         let local = ((q[0] & m[0]) << (s[1] + s[2])) | ((q[1] & m[1]) << s[2]) | (q[2] & m[2]);
-        Ok(((page as usize) << (s[0] + s[1] + s[2])) | local as usize)
+        let slot = ((page as usize) << (s[0] + s[1] + s[2])) | local as usize;
+        self.touch(slot);
+        Ok(slot)
+    }
+
+    /// Makes the record in `slot` this search's: unreached if an earlier search wrote it.
+    #[inline(always)]
+    fn touch(&mut self, slot: usize) {
+        if self.stamp[slot] != self.search {
+            self.stamp[slot] = self.search;
+            self.g[slot] = UNREACHED;
+            self.parent[slot] = NO_PARENT;
+        }
     }
 
     /// Allocates the page of `tile` (holding `q`), and its chunk of the table if need be: every
@@ -112,16 +141,22 @@ impl PagedNodes {
         let cells = self.page_len();
         memory::reserve("search nodes", &mut self.g, cells)?;
         memory::reserve("search nodes", &mut self.parent, cells)?;
+        memory::reserve("search nodes", &mut self.stamp, cells)?;
+        if self.linked {
+            memory::reserve("search nodes", &mut self.link, cells)?;
+        }
         memory::reserve("search pages", &mut self.origin, 1)?;
-        memory::reserve("search pages", &mut self.touched, 1)?;
         let page = self.origin.len() as u32;
         self.table[chunk as usize + (tile & (CHUNK - 1))] = page;
-        self.touched.push(tile as u32);
         self.origin
             .push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
         let len = self.g.len() + cells;
         self.g.resize(len, UNREACHED);
         self.parent.resize(len, NO_PARENT);
+        self.stamp.resize(len, 0);
+        if self.linked {
+            self.link.resize(len, 0);
+        }
         Ok(page)
     }
 
@@ -144,15 +179,23 @@ impl PagedNodes {
         self.shift
     }
 
-    /// g of the node in `slot`, negative zero or below once closed.
+    /// g of the node in `slot`, negative zero or below once closed (a slot of a page already
+    /// allocated, from `slot` or found next to one inside its page).
     #[inline(always)]
     pub fn g(&mut self, slot: usize) -> &mut f64 {
+        self.touch(slot);
         &mut self.g[slot]
     }
 
     #[inline(always)]
     pub fn parent(&mut self, slot: usize) -> &mut u8 {
         &mut self.parent[slot]
+    }
+
+    /// The slot of the parent of the node in `slot` (searches prepared with links only).
+    #[inline(always)]
+    pub fn link(&mut self, slot: usize) -> &mut u32 {
+        &mut self.link[slot]
     }
 
     /// Closes the node in `slot`, returning its g, or None when it was closed already.
@@ -177,7 +220,10 @@ impl PagedNodes {
         self.g.capacity() * std::mem::size_of::<f64>()
             + self.parent.capacity()
             + self.origin.capacity() * std::mem::size_of::<[u32; 3]>()
-            + (self.directory.capacity() + self.table.capacity() + self.touched.capacity())
+            + (self.directory.capacity()
+                + self.table.capacity()
+                + self.link.capacity()
+                + self.stamp.capacity())
                 * std::mem::size_of::<u32>()
     }
 
@@ -191,14 +237,10 @@ impl PagedNodes {
                 shift: self.shift,
                 tiles: self.tiles,
                 directory: std::mem::take(&mut self.directory),
+                search: self.search,
                 ..Self::default()
             };
         }
-    }
-
-    /// The table entry of a tile whose chunk is allocated.
-    fn entry(&self, tile: usize) -> usize {
-        self.directory[tile >> CHUNK_BITS] as usize + (tile & (CHUNK - 1))
     }
 }
 
@@ -210,12 +252,21 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// Prepares for a search on `grid`, clearing only what the previous search touched.
+    /// Prepares for a search on `grid` in constant time (the records are stamped).
     pub(crate) fn prepare(
         &mut self,
         grid: &OccupancyGrid,
     ) -> Result<(&mut PagedNodes, &mut OpenList<OpenEntry>)> {
-        self.nodes.reset(grid.padded_dims())?;
+        self.nodes.reset(grid.padded_dims(), false)?;
+        Ok((&mut self.nodes, &mut self.open))
+    }
+
+    /// `prepare` for a search that records parent links (`PagedNodes::link`).
+    pub(crate) fn prepare_linked(
+        &mut self,
+        grid: &OccupancyGrid,
+    ) -> Result<(&mut PagedNodes, &mut OpenList<OpenEntry>)> {
+        self.nodes.reset(grid.padded_dims(), true)?;
         Ok((&mut self.nodes, &mut self.open))
     }
 
@@ -304,7 +355,7 @@ mod tests {
     fn pages_round_trip_coordinates() {
         for padded in [[35, 19, 1], [10, 11, 12]] {
             let mut nodes = PagedNodes::default();
-            nodes.reset(padded).unwrap();
+            nodes.reset(padded, false).unwrap();
             for x in 0..padded[0] as u32 {
                 for y in 0..padded[1] as u32 {
                     for z in 0..padded[2] as u32 {
@@ -317,6 +368,39 @@ mod tests {
             let cells: usize = padded.iter().product();
             assert!(nodes.g.len() >= cells && nodes.g.len() < 8 * cells);
         }
+    }
+
+    #[test]
+    fn a_reset_makes_every_record_unreached_and_keeps_links() {
+        let mut nodes = PagedNodes::default();
+        nodes.reset([40, 40, 1], true).unwrap();
+        let cells: Vec<[u32; 3]> = (0..40).map(|i| [i, (i * 7) % 40, 0]).collect();
+        for (i, &q) in cells.iter().enumerate() {
+            let slot = nodes.slot(q).unwrap();
+            *nodes.g(slot) = i as f64;
+            *nodes.parent(slot) = 3;
+            *nodes.link(slot) = i as u32;
+            nodes.close(slot);
+        }
+        for (i, &q) in cells.iter().enumerate() {
+            let slot = nodes.slot(q).unwrap();
+            assert_eq!((nodes.cost(slot), *nodes.link(slot)), (i as f64, i as u32));
+        }
+        let pages = nodes.origin.len();
+        nodes.reset([40, 40, 1], false).unwrap();
+        for &q in &cells {
+            let slot = nodes.slot(q).unwrap();
+            assert_eq!(
+                (*nodes.g(slot), *nodes.parent(slot)),
+                (UNREACHED, NO_PARENT)
+            );
+        }
+        // The pages stay mapped: the same cells need no new page.
+        assert_eq!(nodes.origin.len(), pages);
+        nodes.search = u32::MAX;
+        nodes.reset([40, 40, 1], false).unwrap();
+        let slot = nodes.slot(cells[0]).unwrap();
+        assert_eq!(*nodes.g(slot), UNREACHED);
     }
 
     #[test]
