@@ -189,6 +189,11 @@ impl BitTables {
 }
 
 impl OccupancyGrid {
+    /// Whether the bit tables are built (`bit_tables` has been called).
+    pub fn has_bit_tables(&self) -> bool {
+        self.bit_tables.get().is_some()
+    }
+
     /// The bit tables of a grid, built on first use (fallibly) and kept with the grid.
     pub fn bit_tables(&self) -> Result<&BitTables> {
         if let Some(t) = self.bit_tables.get() {

@@ -28,13 +28,22 @@ const MAX_LEVELS: usize = 64;
 /// What a failed allocation names.
 const WHAT: &str = "search open list";
 
-/// Room for one more item in `v`, fallibly (amortised doubling, as `push` would grow it).
+/// Room for one more item in `v`, fallibly (amortised doubling, as `push` would grow it); the
+/// items of capacity it added.
 #[inline(always)]
-fn room<T>(v: &mut Vec<T>) -> Result<()> {
-    if v.len() == v.capacity() {
-        memory::reserve(WHAT, v, 1)?;
+fn room<T>(v: &mut Vec<T>) -> Result<usize> {
+    if v.len() < v.capacity() {
+        return Ok(0);
     }
-    Ok(())
+    grown(v, |v| memory::reserve(WHAT, v, 1))
+}
+
+/// The capacity `grow` adds to `v`.
+#[cold]
+fn grown<T>(v: &mut Vec<T>, grow: impl FnOnce(&mut Vec<T>) -> Result<()>) -> Result<usize> {
+    let before = v.capacity();
+    grow(v)?;
+    Ok(v.capacity() - before)
 }
 
 /// The f value an entry is ordered by, as bits (f >= 0, so bits order like values).
@@ -77,6 +86,9 @@ pub(crate) struct OpenList<E: Copy + Keyed> {
     low: BinaryHeap<Low<E>>,
     seq: u64,
     buckets: Vec<Vec<E>>,
+    /// Entries of capacity held by the buckets, the levels and the spare vectors (kept as they
+    /// grow, so that `capacity_bytes` costs nothing per bucket).
+    held: usize,
     /// One past the highest bucket pushed to since the reset: buckets below `current` are empty
     /// (spent), so a reset clears `current..high` and costs what the search pushed, not every
     /// bucket an earlier, longer search allocated.
@@ -97,6 +109,7 @@ impl<E: Copy + Keyed> Default for OpenList<E> {
             low: BinaryHeap::new(),
             seq: 0,
             buckets: Vec::new(),
+            held: 0,
             high: 0,
             overflow: Vec::new(),
             pending: 0,
@@ -163,8 +176,9 @@ impl<E: Copy + Keyed> OpenList<E> {
     #[inline]
     fn push_bucket(&mut self, b: usize, e: E) -> Result<()> {
         let v = self.bucket(b)?;
-        room(v)?;
+        let more = room(v)?;
         v.push(e);
+        self.held += more;
         self.pending += 1;
         self.high = self.high.max(b + 1);
         Ok(())
@@ -176,7 +190,8 @@ impl<E: Copy + Keyed> OpenList<E> {
             return Ok(());
         }
         let held: usize = self.levels.iter().map(|(_, v)| v.len()).sum();
-        memory::reserve(WHAT, self.bucket(self.current)?, held)?;
+        let v = self.bucket(self.current)?;
+        self.held += grown(v, |v| memory::reserve(WHAT, v, held))?;
         self.loaded = false;
         self.high = self.high.max(self.current + 1);
         while let Some((_, mut v)) = self.levels.pop() {
@@ -213,7 +228,7 @@ impl<E: Copy + Keyed> OpenList<E> {
                 Vec::new()
             }
         };
-        room(&mut v)?;
+        self.held += room(&mut v)?;
         Ok(v)
     }
 
@@ -222,8 +237,9 @@ impl<E: Copy + Keyed> OpenList<E> {
         let k = e.key_bits();
         if let Some((last, v)) = self.levels.last_mut() {
             if *last == k {
-                room(v)?;
+                let more = room(v)?;
                 v.push(e);
+                self.held += more;
                 return Ok(());
             }
         }
@@ -231,8 +247,9 @@ impl<E: Copy + Keyed> OpenList<E> {
         let full = self.levels.len() >= MAX_LEVELS;
         match self.levels.get_mut(i) {
             Some((lk, v)) if *lk == k => {
-                room(v)?;
+                let more = room(v)?;
                 v.push(e);
+                self.held += more;
             }
             _ if full => self.push_low(e)?,
             _ => {
@@ -328,8 +345,9 @@ impl<E: Copy + Keyed> OpenList<E> {
             let i = top[..distinct].partition_point(|&t| t > k);
             if i < distinct && top[i] == k {
                 let v = &mut self.levels[i].1;
-                room(v)?;
+                let more = room(v)?;
                 v.push(e);
+                self.held += more;
             } else {
                 self.push_low(e)?;
             }
@@ -340,15 +358,8 @@ impl<E: Copy + Keyed> OpenList<E> {
     }
 
     pub fn capacity_bytes(&self) -> usize {
-        let cap: usize = self
-            .buckets
-            .iter()
-            .chain(self.spare.iter())
-            .map(Vec::capacity)
-            .sum::<usize>()
-            + self.levels.iter().map(|(_, v)| v.capacity()).sum::<usize>()
-            + self.overflow.capacity();
-        cap * std::mem::size_of::<E>() + self.low.capacity() * std::mem::size_of::<Low<E>>()
+        (self.held + self.overflow.capacity()) * std::mem::size_of::<E>()
+            + self.low.capacity() * std::mem::size_of::<Low<E>>()
     }
 }
 
@@ -457,11 +468,26 @@ mod tests {
                     }
                 }
             }
+            assert_eq!(list.capacity_bytes(), summed(&list), "seed {seed}");
             while let Some((std::cmp::Reverse(key), id)) = reference.pop() {
                 assert_eq!(list.pop().unwrap(), Some(Tagged { key, id }));
             }
             assert_eq!(list.pop().unwrap(), None);
+            assert_eq!(list.capacity_bytes(), summed(&list), "seed {seed}");
         }
+    }
+
+    /// The bytes the list holds, summed over every vector.
+    fn summed<E: Copy + Keyed>(list: &OpenList<E>) -> usize {
+        let cap: usize = list
+            .buckets
+            .iter()
+            .chain(list.spare.iter())
+            .chain(list.levels.iter().map(|(_, v)| v))
+            .map(Vec::capacity)
+            .sum::<usize>()
+            + list.overflow.capacity();
+        cap * std::mem::size_of::<E>() + list.low.capacity() * std::mem::size_of::<Low<E>>()
     }
 
     /// A reset empties the list even when buckets far above the last pop still hold entries

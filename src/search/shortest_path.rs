@@ -1,12 +1,15 @@
 //! The optimal path by the fastest exact search for the options: jump-point search where it is
 //! exact (2D grids under both corner rules, 3D grids without corner cutting, weighted JPS on 2D
 //! cost grids), A* (weight 1, octile) elsewhere (3D grids with corner cutting, fewer
-//! neighbours, 3D cost grids, several goals).
+//! neighbours, 3D cost grids, several goals). On a large 2D grid without its bit tables yet,
+//! `Auto` tries A* first within a budget that costs about what building the tables would, so a
+//! short query on a huge grid costs what it explores.
 use super::astar::{astar_with, MoveCosts, SearchOptions, SearchOutcome};
 use super::jps::{jps, JumpOptions};
 use super::jps3d::jps3d;
 use super::jpsw::jpsw;
 use super::radius::RadiusGrid;
+use super::status::SearchStatus;
 use super::workspace::{Workspace, WorkspacePool};
 use crate::error::{CoreError, Result};
 use crate::grid::{Connectivity, OccupancyGrid};
@@ -59,6 +62,15 @@ fn scattered(grid: &OccupancyGrid) -> Result<bool> {
 }
 
 const SCATTERED_CELLS: usize = 256;
+
+/// Padded cells from which `Auto` on a 2D grid whose bit tables are not built yet tries A*
+/// first (a 2048^2 grid builds its tables in a few milliseconds; a 20000^2 one takes seconds
+/// and a quarter of the grid's bytes).
+const PROBE_CELLS: usize = 1 << 22;
+/// The A* expansions of that try: one per `PROBE_SHARE` cells, about the time the tables take
+/// to build, so a query costs at most about twice what the better of the two would have
+/// (ski rental); a query A* cannot finish in them builds the tables and runs JPS.
+const PROBE_SHARE: usize = 64;
 
 impl FromStr for Algorithm {
     type Err = CoreError;
@@ -156,6 +168,35 @@ pub fn shortest_path_with(
         }
         a => a.resolve(grid, options.corner_cutting)?,
     };
+    let o = SearchOptions {
+        corner_cutting: options.corner_cutting,
+        max_expansions: options.max_expansions,
+        connectivity: options.connectivity,
+        ..SearchOptions::default()
+    };
+    if algorithm == Algorithm::Jps
+        && options.algorithm == Algorithm::Auto
+        && !weighted
+        && grid.ndim() == 2
+        && !grid.has_bit_tables()
+        && grid.cells().len() >= PROBE_CELLS
+    {
+        // Ski rental: A* first, for as many expansions as building the bit tables would cost.
+        let probe = (grid.cells().len() / PROBE_SHARE) as u64;
+        let budget = options.max_expansions.map_or(probe, |m| m.min(probe));
+        let probed = SearchOptions {
+            max_expansions: Some(budget),
+            ..o
+        };
+        let out = astar_with(grid, costs, start, goals, &probed, ws, stop)?;
+        if out.status != SearchStatus::BudgetExhausted || Some(budget) == options.max_expansions {
+            return Ok(ShortestPath {
+                outcome: out,
+                algorithm: Algorithm::Astar,
+                jump_points: None,
+            });
+        }
+    }
     if algorithm == Algorithm::Jps {
         let goal = &goals[0];
         let o = JumpOptions {
@@ -173,12 +214,6 @@ pub fn shortest_path_with(
             jump_points: Some(out.jump_points),
         });
     }
-    let o = SearchOptions {
-        corner_cutting: options.corner_cutting,
-        max_expansions: options.max_expansions,
-        connectivity: options.connectivity,
-        ..SearchOptions::default()
-    };
     Ok(ShortestPath {
         outcome: astar_with(grid, costs, start, goals, &o, ws, stop)?,
         algorithm,
@@ -301,5 +336,42 @@ mod tests {
             e.starts_with("algorithm:") && e.contains("auto, jps, astar"),
             "{e}"
         );
+    }
+
+    /// On a large grid without bit tables, `Auto` answers a short query by A* (building no
+    /// tables) and a long one by JPS, with A*'s cost either way.
+    #[test]
+    fn auto_tries_astar_first_on_a_large_grid_without_tables() {
+        let mut walled = vec![false; 2048 * 2048];
+        for y in 0..2040 {
+            walled[1000 * 2048 + y] = true;
+        }
+        let grid = OccupancyGrid::from_blocked(&[2048, 2048], walled).unwrap();
+        assert!(grid.cells().len() >= PROBE_CELLS);
+        let mut ws = Workspace::default();
+        let o = PathOptions {
+            algorithm: Algorithm::Auto,
+            corner_cutting: false,
+            max_expansions: None,
+            connectivity: None,
+        };
+        let stop = Interrupt::never();
+        let short = shortest_path(&grid, &[5, 5], &[10, 10], &o, &mut ws, &stop).unwrap();
+        assert_eq!(
+            (short.algorithm, short.outcome.cost),
+            (Algorithm::Astar, 5.0 * 2f64.sqrt())
+        );
+        assert!(!grid.has_bit_tables());
+        let long = shortest_path(&grid, &[0, 0], &[2047, 0], &o, &mut ws, &stop).unwrap();
+        let a = PathOptions {
+            algorithm: Algorithm::Astar,
+            ..o
+        };
+        let want = shortest_path(&grid, &[0, 0], &[2047, 0], &a, &mut ws, &stop).unwrap();
+        assert_eq!(long.algorithm, Algorithm::Jps);
+        assert!((long.outcome.cost - want.outcome.cost).abs() < 1e-9);
+        assert!(grid.has_bit_tables());
+        let again = shortest_path(&grid, &[5, 5], &[10, 10], &o, &mut ws, &stop).unwrap();
+        assert_eq!(again.algorithm, Algorithm::Jps);
     }
 }
