@@ -61,7 +61,12 @@ SAMPLE_MAPS = (
 )
 QUICK_MAPS = ("brc202d", "8room_000", "arena")
 WARTHOG_ALGORITHMS = ("jps", "jps2", "jps2+")
-TOLERANCE = 1e-4  # warthog's float sqrt 2 over paths of up to ~2000 cells
+
+
+def tolerance(s) -> float:
+    """How far a cost may lie from the published optimum: warthog's float sqrt 2 (~2e-5 over the
+    longest paths); older-generation files print 6 significant digits (test_movingai.py)."""
+    return 1e-4 if s.decimals >= 8 else 5e-3
 
 
 def anchor_dir(given: str | None) -> Path | None:
@@ -122,7 +127,7 @@ def run_warthog(exe: Path, alg: str, map_path: Path, scen: list, repeat: int, wo
         inner = np.minimum(inner, rows[:, 3])
         wall = np.minimum(wall, rows[:, 4])
         expanded, cost = rows[:, 1], rows[:, 5]
-    bad = int(np.sum(np.abs(cost - [s.optimal for s in scen]) > TOLERANCE))
+    bad = int(np.sum(np.abs(cost - [s.optimal for s in scen]) > [tolerance(s) for s in scen]))
     return {
         "wall_us": (wall / 1e3).tolist(),
         "search_us": (inner / 1e3).tolist(),
@@ -146,8 +151,22 @@ def run_uavplan(grid: uavplan.OccupancyGrid, scen: list, repeat: int) -> dict:
         wall.append(best_wall * 1e6)
         inner.append(best_inner * 1e6)
         expanded.append(int(r.expanded))
-        bad += not (r.found and abs(r.cost - s.optimal) <= TOLERANCE)
-    return {"wall_us": wall, "search_us": inner, "expanded": expanded, "wrong_costs": bad, "algorithm": r.algorithm}
+        bad += not (r.found and abs(r.cost - s.optimal) <= tolerance(s))
+    longest = max(scen, key=lambda s: s.optimal)
+    uavplan.shortest_path(grid, longest.start, longest.goal)
+    trivial = math.inf
+    for _ in range(50):
+        t0 = time.perf_counter()
+        uavplan.shortest_path(grid, longest.start, longest.start)
+        trivial = min(trivial, time.perf_counter() - t0)
+    return {
+        "wall_us": wall,
+        "search_us": inner,
+        "expanded": expanded,
+        "wrong_costs": bad,
+        "algorithm": r.algorithm,
+        "trivial_after_longest_us": trivial * 1e6,
+    }
 
 
 def mean(v: list[float]) -> float:
@@ -163,6 +182,7 @@ def summary_line(row: dict, algs: tuple[str, ...]) -> str:
         w = mean(row["warthog"][a]["wall_us"])
         cells.append(f"{mean(u['wall_us']) / w:.2f} / {mean(u['search_us']) / w:.2f}")
     cells.append(f"{mean(u['expanded']):.0f} / " + " / ".join(f"{mean(row['warthog'][a]['expanded']):.0f}" for a in algs))
+    cells.append(f"{u['trivial_after_longest_us']:.1f}")
     cells.append(str(u["wrong_costs"] + sum(row["warthog"][a]["wrong_costs"] for a in algs)))
     return "| " + " | ".join(cells) + " |"
 
@@ -170,7 +190,7 @@ def summary_line(row: dict, algs: tuple[str, ...]) -> str:
 def header(algs: tuple[str, ...]) -> str:
     cols = ["map", "queries"] + [f"warthog {a} µs" for a in algs] + ["uavplan µs (call)", "uavplan µs (search)"]
     cols += [f"uavplan / {a} (call / search)" for a in algs]
-    cols += ["expanded uavplan / " + " / ".join(algs), "wrong costs"]
+    cols += ["expanded uavplan / " + " / ".join(algs), "trivial query after the longest, µs", "wrong costs"]
     return "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols)
 
 
@@ -241,7 +261,8 @@ def main() -> int:
         "Python call on a prepared `OccupancyGrid` (argument checks and result arrays included), "
         "its *search* the core's own timer (`elapsed_s`); warthog's is its driver's wall time "
         "around `get_path` (C++). Ratios below 1 are uavplan faster. MovingAI rule (no corner "
-        "cutting); every cost checked against the published optimum.",
+        "cutting); every cost checked against the published optimum. The trivial query is uavplan's "
+        "start = goal call right after the map's longest query (best of 50).",
         "",
         header(algs),
         *(summary_line(r, algs) for r in rows),

@@ -33,8 +33,9 @@ with warnings.catch_warnings():
         pass
 
 SETTINGS = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-# Widths around the 64-bit words of the bit tables, and the 62-cell rounds of a scan.
-WIDTHS = [1, 2, 3, 61, 62, 63, 64, 65, 66, 126, 127, 128, 130]
+# Widths around the 64-bit words of the bit tables, the 62-cell rounds of a 3D scan and the
+# 55-cell rounds of a 2D one (one unaligned load reads 57 cells).
+WIDTHS = [1, 2, 3, 54, 55, 56, 57, 58, 61, 62, 63, 64, 65, 66, 110, 111, 112, 126, 127, 128, 130]
 
 
 @st.composite
@@ -146,6 +147,10 @@ def check_against_dijkstra(grid, start, goal, corner_cutting, algorithm):
         jumps = {tuple(p) for p in r.jump_points}
         assert jumps <= {tuple(p) for p in r.path}
         assert tuple(r.jump_points[0]) == start and tuple(r.jump_points[-1]) == goal
+        # Consecutive jump points lie on one straight or diagonal line (a jump point handled in
+        # place during a diagonal jump is listed with the turn before it).
+        steps = np.abs(np.diff(r.jump_points, axis=0))
+        assert all(len(set(d[d > 0])) <= 1 for d in steps)
 
 
 @SETTINGS
@@ -162,6 +167,47 @@ def test_stress_grids_match_dijkstra(data, corner_cutting):
     grid = data.draw(stress_grids())
     start, goal = ends(data.draw, grid)
     check_against_dijkstra(grid, start, goal, corner_cutting, "jps")
+
+
+@SETTINGS
+@given(data=st.data(), corner_cutting=st.booleans())
+def test_queries_in_turn_on_one_grid_match_dijkstra(data, corner_cutting):
+    """Several queries on one OccupancyGrid, long and trivial in turn, each as on a fresh grid: the
+    search memory kept between them (stamped node records, the open list's buckets) leaves nothing
+    behind."""
+    blocked = data.draw(random_grids())
+    free = np.argwhere(~blocked)
+    if len(free) == 0:
+        return
+    grid = uavplan.OccupancyGrid(blocked)
+    pick = st.integers(0, len(free) - 1)
+    for _ in range(4):
+        start, goal = (tuple(map(int, free[data.draw(pick)])) for _ in range(2))
+        for s, g in [(start, goal), (goal, goal), (start, start)]:
+            r = uavplan.shortest_path(grid, s, g, corner_cutting=corner_cutting)
+            expected = reference_cost(blocked, s, g, corner_cutting)
+            assert r.cost == expected if math.isinf(expected) else abs(r.cost - expected) <= 1e-9
+            if r.found:
+                assert grid_path_problem(blocked, r.path, s, g, corner_cutting) is None
+
+
+def test_auto_tries_astar_first_on_a_large_grid_without_bit_tables():
+    """A short query on a large fresh grid is A*'s (no bit tables built, the cost of what it
+    explores); one A* cannot finish within its budget builds them and runs JPS; once they are
+    built, JPS answers every query. The costs are A*'s throughout."""
+    blocked = np.zeros((2048, 2048), dtype=bool)
+    blocked[1000, :2040] = True
+    grid = uavplan.OccupancyGrid(blocked)
+    short = uavplan.shortest_path(grid, (5, 5), (10, 10))
+    assert short.algorithm == "astar" and short.jump_points is None
+    assert short.cost == pytest.approx(5 * math.sqrt(2), abs=1e-12)
+    capped = uavplan.shortest_path(grid, (0, 0), (2047, 0), max_expansions=50)
+    assert (capped.algorithm, capped.status) == ("astar", "budget_exhausted")
+    long = uavplan.shortest_path(grid, (0, 0), (2047, 0))
+    want = uavplan.astar(grid, (0, 0), (2047, 0))
+    assert long.algorithm == "jps" and long.cost == pytest.approx(want.cost, abs=1e-9)
+    again = uavplan.shortest_path(grid, (5, 5), (10, 10))
+    assert again.algorithm == "jps" and again.cost == pytest.approx(short.cost, abs=1e-12)
 
 
 @SETTINGS

@@ -121,6 +121,16 @@ impl BitTables {
     /// else a clear one), for a grid of `ndim` axes and padded shape `[px, py, pz]`.
     pub fn from_cells(ndim: usize, [px, py, pz]: [usize; 3], cells: &[u8]) -> Result<Self> {
         let (mut rows, mut columns) = (BitLines::new(py * pz, px)?, BitLines::new(px * pz, py)?);
+        if ndim == 2 {
+            Self::fill_2d(&mut rows, &mut columns, [px, py], cells)?;
+            return Ok(Self {
+                rows,
+                columns,
+                stacks: BitLines::new(0, 1)?,
+                z_runs: 0,
+                z_cells: 0,
+            });
+        }
         let three = ndim == 3;
         let mut stacks = BitLines::new(if three { px * py } else { 0 }, pz)?;
         let plane = py * pz;
@@ -185,6 +195,38 @@ impl BitTables {
                 0
             },
         })
+    }
+}
+
+impl BitTables {
+    /// The 2D tables, one stored line (a column, along y) at a time: its words packed from 64
+    /// cells each, and each cell's bit or-ed into the row word of its y.
+    fn fill_2d(
+        rows: &mut BitLines,
+        columns: &mut BitLines,
+        [px, py]: [usize; 2],
+        cells: &[u8],
+    ) -> Result<()> {
+        let mut across = memory::filled("bit tables", py, 0u64)?;
+        for (x, column) in cells.chunks_exact(py).enumerate().take(px) {
+            for (k, chunk) in column.chunks(64).enumerate() {
+                let word = chunk
+                    .iter()
+                    .enumerate()
+                    .fold(0u64, |w, (i, &c)| w | u64::from(c == 0) << i);
+                columns.store(x, k + 1, word);
+            }
+            let xbit = x % 64;
+            for (acc, &c) in across.iter_mut().zip(column) {
+                *acc |= u64::from(c == 0) << xbit;
+            }
+            if xbit == 63 || x + 1 == px {
+                for (y, acc) in across.iter_mut().enumerate() {
+                    rows.store(y, x / 64 + 1, std::mem::take(acc));
+                }
+            }
+        }
+        Ok(())
     }
 }
 

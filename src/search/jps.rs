@@ -50,8 +50,15 @@ pub(super) const DIRS: [(isize, isize); 8] = [
     (-1, -1),
 ];
 
-fn dir_index(d: (isize, isize)) -> usize {
-    DIRS.iter().position(|&e| e == d).unwrap_or(0)
+/// The index of `d` in `DIRS`, by arithmetic (it runs for every successor).
+#[inline(always)]
+fn dir_index((dx, dy): (isize, isize)) -> usize {
+    let (west, south) = (usize::from(dx < 0), usize::from(dy < 0));
+    match (dx != 0, dy != 0) {
+        (true, false) => west,
+        (false, _) => 2 + south,
+        (true, true) => 4 + west + 2 * south,
+    }
 }
 
 /// Optimal octile path from `start` to `goal` on a 2D grid; errors name the argument.
@@ -153,6 +160,7 @@ impl Map<'_> {
     /// Directions to jump in from `(x, y)` reached in direction `arrived` (all eight from the
     /// start and from a cost boundary): the natural neighbours and the forced ones, as a bit set
     /// over `DIRS`.
+    #[inline]
     fn successors(&self, (x, y): (isize, isize), arrived: u8) -> u8 {
         if arrived == NO_PARENT || self.cost_boundary(x, y) {
             return u8::MAX;
@@ -351,6 +359,7 @@ impl Map<'_> {
     /// `D` itself is neither pushed nor expanded (its expansion would be those straight jumps
     /// and this walk). `D` is emitted itself only where it has more successors: the goal, a
     /// forced neighbour (corner cutting). Returns whether `emit` said stop (the goal).
+    #[inline(always)]
     fn walk_diagonal(
         &self,
         (mut x, mut y): (isize, isize),
@@ -705,6 +714,13 @@ mod tests {
                 let ends = |p: &[[usize; 3]]| (p[0], p[p.len() - 1]);
                 prop_assert_eq!(ends(&got.outcome.path), ends(&got.jump_points));
             }
+        }
+    }
+
+    #[test]
+    fn directions_index_themselves() {
+        for (i, &d) in DIRS.iter().enumerate() {
+            assert_eq!(dir_index(d), i);
         }
     }
 
