@@ -6,15 +6,19 @@ import itertools
 import json
 import math
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from uavplan import cli
 from uavplan.experiments import reproduce_seeds
 from uavplan.experiments.claims import claims_markdown, compare, stability, stability_markdown
 from uavplan.experiments.paired import _signed_rank_cdf, paired
 
 scipy_stats = pytest.importorskip("scipy.stats")
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _cases(ours, theirs):
@@ -35,11 +39,42 @@ def test_a_clear_effect_holds_and_the_summary_keeps_the_counts():
     assert claim.verdict == "holds"
     f = claim.figures
     assert f["n"] == 20 and f["true_on"] == 20 and f["test"] == "wilcoxon" and f["decided_on"] == "percent"
-    assert f["effect_pct"] == pytest.approx(np.median(-(12.0 + SPREAD)))
+    relative = 100 * (ours - BASE) / BASE
+    assert f["effect_pct"] == pytest.approx(_hodges_lehmann(relative))
+    assert f["median_pct"] == pytest.approx(np.median(relative))
     assert f["ci_pct"][0] < f["effect_pct"] < f["ci_pct"][1] < 0
-    assert f["effect"] == pytest.approx(np.median(ours - BASE))
-    assert claim.summary.startswith("better on 20 of 20 maps, median -12")
+    assert f["effect"] == pytest.approx(_hodges_lehmann(ours - BASE))
+    assert f["median"] == pytest.approx(np.median(ours - BASE))
+    assert claim.summary.startswith("better on 20 of 20 maps, shift -12")
     assert "p < 1e-6" in claim.summary or "p = " in claim.summary
+
+
+def _hodges_lehmann(d):
+    """The median of the Walsh averages, enumerated pair by pair."""
+    return float(np.median([(x + y) / 2 for x, y in itertools.combinations_with_replacement(d, 2)]))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(-100, 100, allow_nan=False), min_size=1, max_size=40), st.integers(0, 2))
+def test_the_effect_is_the_estimate_of_its_own_interval(d, ties):
+    d = [0.0] * ties + d
+    s = paired(d, [0.0] * len(d))
+    assert s.ci[0] <= s.effect <= s.ci[1]
+    expected = _hodges_lehmann(d) if s.test == "wilcoxon" else float(np.median(d))
+    assert s.effect == pytest.approx(expected, abs=1e-12)
+
+
+def test_every_recorded_comparative_claim_shows_an_effect_inside_its_interval():
+    record = json.loads((ROOT / "docs" / "results" / "claims.json").read_text())
+    compared = [c for c in record["claims"] if "test" in c["figures"] and c["figures"]["n"]]
+    assert compared
+    for c in compared:
+        f = c["figures"]
+        percent = f["decided_on"] == "percent"
+        effect, (low, high) = (f["effect_pct"], f["ci_pct"]) if percent else (f["effect"], f["ci"])
+        low = -math.inf if low is None else low
+        high = math.inf if high is None else high
+        assert low <= effect <= high, c["id"]
 
 
 def test_a_clear_opposite_does_not_hold():
@@ -233,7 +268,7 @@ def test_the_claim_table_shows_cases_effect_and_seeds():
     record = {"seed": 0, "claims": [json.loads(json.dumps(claim, allow_nan=True))]}
     seeds = stability({0: record, 1: record})
     lines = claims_markdown(record, stability=seeds).splitlines()
-    assert lines[0] == "| Paper's claim | Verdict on our maps | Better on | Median effect [95% CI] | Seeds 0, 1 |"
+    assert lines[0] == "| Paper's claim | Verdict on our maps | Better on | Effect [95% CI] | Seeds 0, 1 |"
     assert lines[2] == "| A is shorter (Table 2) | holds | 20 of 20 | -12% [-12, -12] | stable |"
     assert lines[-1].startswith("Seeds 0, 1 (`uavplan reproduce --seeds`): 1 of 1 claims stable")
 

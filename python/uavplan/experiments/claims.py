@@ -249,7 +249,7 @@ def compare(
 
     The per-case relative changes ``100 (ours - theirs) / theirs`` (or ``/ ours``) decide it,
     or the differences ``ours - theirs`` in the metric's unit where a reference is not positive:
-    their median, its 95% interval and the paired test of :func:`~uavplan.experiments.paired.paired`.
+    their effect (the Hodges–Lehmann shift, or the median under the sign test), its 95% interval and the paired test of :func:`~uavplan.experiments.paired.paired`.
     The claim **holds** when the interval lies on the claimed side (beyond ``size`` where the
     paper states one; with ``best``, the best case must reach it too), **does not hold** when it
     lies on the other side or short of ``size`` (or the best case misses ``best``), and is
@@ -282,8 +282,10 @@ def compare(
     -------
     Claim
         Its figures hold ``cases``, ``true_on`` (cases where ours is strictly better), ``n``,
-        ``effect`` and ``ci`` (the metric's unit), ``effect_pct`` and ``ci_pct`` (None where a
-        reference is not positive), ``p_value``, ``test`` and ``decided_on``.
+        ``effect`` and ``ci`` (the metric's unit; the effect is the estimate the interval belongs
+        to), ``median`` (the plain median difference), ``effect_pct``, ``ci_pct`` and
+        ``median_pct`` (None where a reference is not positive), ``p_value``, ``test`` and
+        ``decided_on``.
 
     Raises
     ------
@@ -298,7 +300,7 @@ def compare(
     >>> c.verdict, c.figures["n"], c.figures["test"]
     ('holds', 12, 'wilcoxon')
     >>> c.summary
-    'better on 12 of 12 maps, median -11.2% [-12, -10.4], p = 0.00049'
+    'better on 12 of 12 maps, shift -11.2% [-12, -10.4], p = 0.00049'
     """
     from .paired import paired
 
@@ -329,7 +331,8 @@ def compare(
     if decisive.n:
         low, high = decisive.ci
         suffix = "%" if decisive is in_percent else ""
-        summary += f", median {_number(decisive.median)}{suffix} [{_number(low)}, {_number(high)}], {_p(decisive.p_value)}"
+        estimate = "median" if decisive.test == "sign" else "shift"
+        summary += f", {estimate} {_number(decisive.effect)}{suffix} [{_number(low)}, {_number(high)}], {_p(decisive.p_value)}"
         if decisive.test == "sign":
             summary += " (sign test)"
     if why:
@@ -340,10 +343,12 @@ def compare(
         "cases": len(cases),
         "true_on": true_on,
         "n": in_unit.n,
-        "effect": in_unit.median,
+        "effect": in_unit.effect,
         "ci": list(in_unit.ci),
-        "effect_pct": None if in_percent is None else in_percent.median,
+        "median": in_unit.median,
+        "effect_pct": None if in_percent is None else in_percent.effect,
         "ci_pct": None if in_percent is None else list(in_percent.ci),
+        "median_pct": None if in_percent is None else in_percent.median,
         "p_value": decisive.p_value,
         "test": decisive.test,
         "decided_on": "percent" if in_percent is not None else "unit",
@@ -438,8 +443,8 @@ def claims_markdown(
     The README's "The paper on our maps" table is exactly this, for the committed
     ``docs/results/claims.json`` (and the ``stability.json`` beside it); with ``reports``, its
     baselines table. Columns: the claim, its verdict, the cases it is true on out of those with a
-    value, the median effect with its 95% interval (comparative claims: in % where the claim was
-    decided on relative changes) and, with ``stability``, the verdicts over the seeds.
+    value, the effect (the Hodges–Lehmann shift, or the median under the sign test) with its 95%
+    interval (comparative claims: in % where the claim was decided on relative changes) and, with ``stability``, the verdicts over the seeds.
 
     Parameters
     ----------
@@ -462,11 +467,11 @@ def claims_markdown(
     --------
     >>> from uavplan.experiments import claims_markdown, load_claims
     >>> claims_markdown(load_claims("docs/results/claims.json")).splitlines()[0]
-    "| Paper's claim | Verdict on our maps | Better on | Median effect [95% CI] |"
+    "| Paper's claim | Verdict on our maps | Better on | Effect [95% CI] |"
     """
     claims: Sequence[Mapping[str, Any]] = record["claims"]
     seeds = {} if stability is None else {c["id"]: c for c in stability["claims"]}
-    head = "| Comparison | Verdict on our maps | Better on | Median effect [95% CI] |"
+    head = "| Comparison | Verdict on our maps | Better on | Effect [95% CI] |"
     if reports is not None:
         chosen = [c for c in claims if c["report"] in reports]
     else:
@@ -498,7 +503,7 @@ def _cases_cell(figures: Mapping[str, Any]) -> str:
 
 
 def _effect_cell(figures: Mapping[str, Any]) -> str:
-    """The median effect and its interval, or "–" for a rule claim."""
+    """The effect and its interval, or "–" for a rule claim."""
     if "test" not in figures:
         return "–"
     percent = figures.get("decided_on") == "percent"

@@ -1,11 +1,13 @@
-"""Paired statistics of a comparison on the same cases: the per-case differences, their median,
-a 95% interval, and a paired test (scipy.stats, imported when first needed).
+"""Paired statistics of a comparison on the same cases: the per-case differences, their effect
+with a 95% interval, and a paired test (scipy.stats, imported when first needed).
 
 A comparison of method A with method B on a metric pairs A's and B's values case by case (the
 same map, scenario and seed) and reads the differences ``A - B``:
 
-- the **effect** is their median, in the metric's unit (and, from the per-case relative
-  changes, in %);
+- the **effect** is the estimate the interval belongs to, in the metric's unit (and, from the
+  per-case relative changes, in %): the Hodges–Lehmann shift (the median of the Walsh averages
+  ``(d_i + d_j) / 2``, i <= j) with the Wilcoxon test, the median of the differences with the
+  sign test. Each lies inside its own interval; the plain median is kept beside it;
 - the **test** is the Wilcoxon signed-rank test (:func:`scipy.stats.wilcoxon`), or the sign test
   (:func:`scipy.stats.binomtest` on the untied cases) when more than half the cases are ties;
 - the **interval** is the one that test inverts, so that it excludes 0 exactly when the test
@@ -44,10 +46,13 @@ class Paired:
         Cases with both values finite.
     lower, higher, ties : int
         Cases where A is lower, higher, equal.
+    effect : float
+        The estimate of the shift A - B that :attr:`ci` is the interval of: the Hodges–Lehmann
+        shift with the Wilcoxon test, the median with the sign test.
     median : float
         The median of the differences A - B.
     ci : tuple of float
-        Its 95% interval (see the module); (-inf, inf) below 6 cases.
+        The 95% interval of :attr:`effect` (see the module); (-inf, inf) below 6 cases.
     p_value : float
         Two-sided, of :attr:`test`; 1 when every case is a tie, NaN without cases.
     test : {"wilcoxon", "sign", "none"}
@@ -57,14 +62,15 @@ class Paired:
     --------
     >>> from uavplan.experiments.paired import paired
     >>> s = paired([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0], [2.0, 3.5, 3.5, 6.0, 6.0, 8.0, 9.5])
-    >>> s.n, s.lower, s.median, s.test
-    (7, 7, -1.5, 'wilcoxon')
+    >>> s.n, s.lower, s.effect, s.median, s.test
+    (7, 7, -1.5, -1.5, 'wilcoxon')
     """
 
     n: int
     lower: int
     higher: int
     ties: int
+    effect: float
     median: float
     ci: tuple[float, float]
     p_value: float
@@ -95,8 +101,8 @@ def paired(a: Sequence[float], b: Sequence[float], *, confidence: float = 0.95) 
     --------
     >>> from uavplan.experiments.paired import paired
     >>> s = paired([10.0, 11.0, 9.0, 12.0, 10.5, 9.5, 11.5, 10.2], [12.0, 12.5, 11.0, 13.0, 13.5, 10.0, 14.0, 12.0])
-    >>> round(s.median, 6), s.ci, round(s.p_value, 4)
-    (-1.9, (-2.5, -1.0), 0.0078)
+    >>> round(s.effect, 6), round(s.median, 6), s.ci, round(s.p_value, 4)
+    (-1.775, -1.9, (-2.5, -1.0), 0.0078)
     """
     x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if x.ndim != 1 or x.shape != y.shape:
@@ -111,12 +117,15 @@ def paired(a: Sequence[float], b: Sequence[float], *, confidence: float = 0.95) 
     lower, higher = int(np.sum(d < 0)), int(np.sum(d > 0))
     ties = n - lower - higher
     if n == 0:
-        return Paired(0, 0, 0, 0, math.nan, (math.nan, math.nan), math.nan, "none")
+        return Paired(0, 0, 0, 0, math.nan, math.nan, (math.nan, math.nan), math.nan, "none")
     alpha = 1.0 - confidence
     median = float(np.median(d))
     if 2 * ties > n:
-        return Paired(n, lower, higher, ties, median, _sign_interval(d, alpha), _sign_p(lower, higher), "sign")
-    return Paired(n, lower, higher, ties, median, _walsh_interval(d, alpha), _wilcoxon_p(d), "wilcoxon")
+        interval = _sign_interval(d, alpha)
+        return Paired(n, lower, higher, ties, median, median, interval, _sign_p(lower, higher), "sign")
+    walsh = _walsh_averages(d)
+    interval = _order_interval(walsh, _signed_rank_cdf(n), alpha)
+    return Paired(n, lower, higher, ties, float(np.median(walsh)), median, interval, _wilcoxon_p(d), "wilcoxon")
 
 
 def _sign_p(lower: int, higher: int) -> float:
@@ -144,13 +153,11 @@ def _sign_interval(d: np.ndarray, alpha: float) -> tuple[float, float]:
     return _order_interval(np.sort(d), cdf, alpha)
 
 
-def _walsh_interval(d: np.ndarray, alpha: float) -> tuple[float, float]:
-    """Order statistics of the Walsh averages at the signed-rank quantiles: the Hodges–Lehmann
-    interval."""
-    n = d.size
-    i, j = np.triu_indices(n)
-    walsh = np.sort((d[i] + d[j]) / 2.0)
-    return _order_interval(walsh, _signed_rank_cdf(n), alpha)
+def _walsh_averages(d: np.ndarray) -> np.ndarray:
+    """The Walsh averages (d_i + d_j) / 2, i <= j, sorted: their median is the Hodges–Lehmann
+    shift and their order statistics at the signed-rank quantiles its interval."""
+    i, j = np.triu_indices(d.size)
+    return np.sort((d[i] + d[j]) / 2.0)
 
 
 def _order_interval(values: np.ndarray, cdf: np.ndarray, alpha: float) -> tuple[float, float]:
