@@ -17,8 +17,10 @@ pub fn turning_angle_deg(points: &[[f64; 3]]) -> f64 {
         .map(|w| Vector3::from(w[1]) - Vector3::from(w[0]))
         .filter(|d| d.norm() > 0.0)
         .collect();
+    // Equal headings (most vertices of a grid path) turn by atan2(0, |h|^2) = 0 exactly.
     headings
         .windows(2)
+        .filter(|h| h[0] != h[1])
         .map(|h| h[0].cross(&h[1]).norm().atan2(h[0].dot(&h[1])).to_degrees())
         .fold(0.0, |a, b| a + b)
 }

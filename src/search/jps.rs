@@ -200,7 +200,7 @@ impl Map<'_> {
     }
 
     /// Steps from `(x, y)` in direction `d` to the next jump point or the goal, if any.
-    #[inline]
+    #[inline(always)]
     fn jump(&self, (x, y): (isize, isize), d: (isize, isize)) -> Option<isize> {
         match d {
             (dx, 0) => self.jump_line(
@@ -228,7 +228,7 @@ impl Map<'_> {
     /// (`BitLines::span`, `span_back`: no bit reversal backwards): a dead end at the first
     /// blocked cell of the line, a jump point at the first cell that is not plain or has a
     /// forced neighbour in the lines beside it, or `target` (when `on_line`) if it comes first.
-    #[inline]
+    #[inline(always)]
     fn jump_line(
         &self,
         tables: (&BitLines, &BitLines),
