@@ -1,7 +1,10 @@
 //! Jump-point search on 2D grids (Harabor & Grastien, AAAI 2011, "Online Graph Pruning for
-//! Pathfinding on Grid Maps"), block-based: straight jumps scan 64 cells of the bit tables at a
-//! time with `trailing_zeros`, vertical ones on the rotated table (Harabor & Grastien, ICAPS 2014,
-//! "Improving Jump Point Search"). Optimal octile paths under both corner rules:
+//! Pathfinding on Grid Maps"), block-based: straight jumps scan 55 cells of the bit tables per
+//! round, one unaligned load per row, with `trailing_zeros` (`leading_zeros` backwards), vertical
+//! ones on the rotated table (Harabor & Grastien, ICAPS 2014, "Improving Jump Point Search"). As
+//! warthog's `jps2` does, a diagonal jump generates the jump points its straight jumps find in
+//! place, and the search stops when the goal is generated (docs/interpretation.md, issue 24).
+//! Optimal octile paths under both corner rules:
 //! - no corner cutting (a diagonal needs its bounding box free): the revised rules of Harabor &
 //!   Grastien, SoCS 2012 ("The JPS Pathfinding System"): diagonal moves have no forced
 //!   neighbours; moving east, a cell whose north-west is blocked and north free forces north and

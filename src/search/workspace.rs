@@ -24,8 +24,8 @@ const CHUNK: usize = 1 << CHUNK_BITS;
 /// Node records in pages of `1 << bits` cells, one page per tile (2D) or brick (3D) of the
 /// padded grid. A record is g (its sign bit set once the node is closed, so that one comparison
 /// `new_g >= g` rejects both closed and not-improved neighbours), the move it was reached by,
-/// optionally the slot of its parent (`link`, for jump-point search: the chain back is read
-/// off the links) and the number of the search that wrote it: a record of an earlier search
+/// the slot of its parent (`link`, for searches that set it: jump-point search reads its chain
+/// back off the links) and the number of the search that wrote it: a record of an earlier search
 /// reads as unreached, so a reset is one increment (warthog's stamped search nodes) and pages
 /// stay mapped between searches (freed by `trim`).
 /// The page table has two levels, a directory over chunks of `CHUNK` tiles and the chunks a
@@ -42,20 +42,31 @@ pub(crate) struct PagedNodes {
     table: Vec<u32>,
     /// Padded coordinates of each page's first cell.
     origin: Vec<[u32; 3]>,
-    g: Vec<f64>,
-    parent: Vec<u8>,
-    link: Vec<u32>,
-    stamp: Vec<u32>,
+    records: Vec<Record>,
     /// The current search's number (never 0, the stamp of a fresh record).
-    search: u32,
-    /// Whether this search keeps parent links.
-    linked: bool,
+    search: u16,
 }
 
+/// A node's record, 16 bytes, so that one cache line holds four of them whole.
+#[derive(Debug, Clone, Copy)]
+struct Record {
+    g: f64,
+    link: u32,
+    stamp: u16,
+    parent: u8,
+}
+
+const FRESH: Record = Record {
+    g: UNREACHED,
+    link: 0,
+    stamp: 0,
+    parent: NO_PARENT,
+};
+
 impl PagedNodes {
-    /// Prepares for a search on a grid of padded shape `padded` (with parent links when
-    /// `linked`): records of earlier searches read as unreached from now on.
-    fn reset(&mut self, padded: [usize; 3], linked: bool) -> Result<()> {
+    /// Prepares for a search on a grid of padded shape `padded`: records of earlier searches
+    /// read as unreached from now on.
+    fn reset(&mut self, padded: [usize; 3]) -> Result<()> {
         if self.shape != padded || self.directory.is_empty() {
             self.shape = padded;
             self.shift = if padded[2] == 1 { [4, 4, 0] } else { [3, 3, 3] };
@@ -66,20 +77,12 @@ impl PagedNodes {
             self.directory = memory::filled("search pages", chunks, NO_PAGE)?;
             self.table.clear();
             self.origin.clear();
-            self.g.clear();
-            self.parent.clear();
-            self.link.clear();
-            self.stamp.clear();
+            self.records.clear();
         }
-        if linked && self.link.len() < self.g.len() {
-            let more = self.g.len() - self.link.len();
-            memory::reserve("search nodes", &mut self.link, more)?;
-            self.link.resize(self.g.len(), 0);
-        }
-        self.linked = linked;
         self.search = self.search.wrapping_add(1);
         if self.search == 0 {
-            self.stamp.fill(0);
+            // Once in 65535 searches: every stamp back to 0, so none equals a new number.
+            self.records.iter_mut().for_each(|r| r.stamp = 0);
             self.search = 1;
         }
         Ok(())
@@ -118,10 +121,12 @@ impl PagedNodes {
     /// Makes the record in `slot` this search's: unreached if an earlier search wrote it.
     #[inline(always)]
     fn touch(&mut self, slot: usize) {
-        if self.stamp[slot] != self.search {
-            self.stamp[slot] = self.search;
-            self.g[slot] = UNREACHED;
-            self.parent[slot] = NO_PARENT;
+        let r = &mut self.records[slot];
+        if r.stamp != self.search {
+            *r = Record {
+                stamp: self.search,
+                ..FRESH
+            };
         }
     }
 
@@ -139,24 +144,13 @@ impl PagedNodes {
             self.table.resize(self.table.len() + CHUNK, NO_PAGE);
         }
         let cells = self.page_len();
-        memory::reserve("search nodes", &mut self.g, cells)?;
-        memory::reserve("search nodes", &mut self.parent, cells)?;
-        memory::reserve("search nodes", &mut self.stamp, cells)?;
-        if self.linked {
-            memory::reserve("search nodes", &mut self.link, cells)?;
-        }
+        memory::reserve("search nodes", &mut self.records, cells)?;
         memory::reserve("search pages", &mut self.origin, 1)?;
         let page = self.origin.len() as u32;
         self.table[chunk as usize + (tile & (CHUNK - 1))] = page;
         self.origin
             .push(std::array::from_fn(|k| q[k] >> s[k] << s[k]));
-        let len = self.g.len() + cells;
-        self.g.resize(len, UNREACHED);
-        self.parent.resize(len, NO_PARENT);
-        self.stamp.resize(len, 0);
-        if self.linked {
-            self.link.resize(len, 0);
-        }
+        self.records.resize(self.records.len() + cells, FRESH);
         Ok(page)
     }
 
@@ -184,24 +178,24 @@ impl PagedNodes {
     #[inline(always)]
     pub fn g(&mut self, slot: usize) -> &mut f64 {
         self.touch(slot);
-        &mut self.g[slot]
+        &mut self.records[slot].g
     }
 
     #[inline(always)]
     pub fn parent(&mut self, slot: usize) -> &mut u8 {
-        &mut self.parent[slot]
+        &mut self.records[slot].parent
     }
 
-    /// The slot of the parent of the node in `slot` (searches prepared with links only).
+    /// The slot of the parent of the node in `slot`, for searches that set it.
     #[inline(always)]
     pub fn link(&mut self, slot: usize) -> &mut u32 {
-        &mut self.link[slot]
+        &mut self.records[slot].link
     }
 
     /// Closes the node in `slot`, returning its g, or None when it was closed already.
     #[inline(always)]
     pub fn close(&mut self, slot: usize) -> Option<f64> {
-        let g = &mut self.g[slot];
+        let g = &mut self.records[slot].g;
         let bits = g.to_bits();
         if bits & SIGN != 0 {
             return None;
@@ -213,18 +207,13 @@ impl PagedNodes {
     /// The g of a closed or open node (its sign cleared).
     #[inline]
     pub fn cost(&self, slot: usize) -> f64 {
-        self.g[slot].abs()
+        self.records[slot].g.abs()
     }
 
     pub fn bytes(&self) -> usize {
-        self.g.capacity() * std::mem::size_of::<f64>()
-            + self.parent.capacity()
+        self.records.capacity() * std::mem::size_of::<Record>()
             + self.origin.capacity() * std::mem::size_of::<[u32; 3]>()
-            + (self.directory.capacity()
-                + self.table.capacity()
-                + self.link.capacity()
-                + self.stamp.capacity())
-                * std::mem::size_of::<u32>()
+            + (self.directory.capacity() + self.table.capacity()) * std::mem::size_of::<u32>()
     }
 
     /// Frees the pages and the table's chunks (keeping the directory) when everything held
@@ -257,17 +246,17 @@ impl Workspace {
         &mut self,
         grid: &OccupancyGrid,
     ) -> Result<(&mut PagedNodes, &mut OpenList<OpenEntry>)> {
-        self.nodes.reset(grid.padded_dims(), false)?;
+        self.nodes.reset(grid.padded_dims())?;
         Ok((&mut self.nodes, &mut self.open))
     }
 
-    /// `prepare` for a search that records parent links (`PagedNodes::link`).
+    /// `prepare` for a search that records parent links (`PagedNodes::link`); every record has
+    /// room for one, so this is `prepare` by the name the searches that use links call.
     pub(crate) fn prepare_linked(
         &mut self,
         grid: &OccupancyGrid,
     ) -> Result<(&mut PagedNodes, &mut OpenList<OpenEntry>)> {
-        self.nodes.reset(grid.padded_dims(), true)?;
-        Ok((&mut self.nodes, &mut self.open))
+        self.prepare(grid)
     }
 
     /// Bytes of search memory held: node pages, page table and open list.
@@ -355,7 +344,7 @@ mod tests {
     fn pages_round_trip_coordinates() {
         for padded in [[35, 19, 1], [10, 11, 12]] {
             let mut nodes = PagedNodes::default();
-            nodes.reset(padded, false).unwrap();
+            nodes.reset(padded).unwrap();
             for x in 0..padded[0] as u32 {
                 for y in 0..padded[1] as u32 {
                     for z in 0..padded[2] as u32 {
@@ -366,14 +355,14 @@ mod tests {
                 }
             }
             let cells: usize = padded.iter().product();
-            assert!(nodes.g.len() >= cells && nodes.g.len() < 8 * cells);
+            assert!(nodes.records.len() >= cells && nodes.records.len() < 8 * cells);
         }
     }
 
     #[test]
     fn a_reset_makes_every_record_unreached_and_keeps_links() {
         let mut nodes = PagedNodes::default();
-        nodes.reset([40, 40, 1], true).unwrap();
+        nodes.reset([40, 40, 1]).unwrap();
         let cells: Vec<[u32; 3]> = (0..40).map(|i| [i, (i * 7) % 40, 0]).collect();
         for (i, &q) in cells.iter().enumerate() {
             let slot = nodes.slot(q).unwrap();
@@ -387,7 +376,7 @@ mod tests {
             assert_eq!((nodes.cost(slot), *nodes.link(slot)), (i as f64, i as u32));
         }
         let pages = nodes.origin.len();
-        nodes.reset([40, 40, 1], false).unwrap();
+        nodes.reset([40, 40, 1]).unwrap();
         for &q in &cells {
             let slot = nodes.slot(q).unwrap();
             assert_eq!(
@@ -397,8 +386,8 @@ mod tests {
         }
         // The pages stay mapped: the same cells need no new page.
         assert_eq!(nodes.origin.len(), pages);
-        nodes.search = u32::MAX;
-        nodes.reset([40, 40, 1], false).unwrap();
+        nodes.search = u16::MAX;
+        nodes.reset([40, 40, 1]).unwrap();
         let slot = nodes.slot(cells[0]).unwrap();
         assert_eq!(*nodes.g(slot), UNREACHED);
     }
