@@ -276,7 +276,12 @@ def shortest_path(
         is a jump point and A* is faster), else A*; on a 2D CostGrid whose costs are all > 0
         weighted jump-point search (after JPSW, Carlson et al., AAAI 2023; exact under both
         corner rules and both models); A* on a 3D CostGrid or one with a zero cost, with a
-        ``connectivity`` below 8 (26) and with several goals. All are exact.
+        ``connectivity`` below 8 (26) and with several goals. On a 2D grid of about 2048² cells
+        or more whose bit tables are not built yet, ``"auto"`` first runs A* for about what
+        building them costs (one expansion per 64 cells) and answers with it when that is enough
+        (``algorithm == "astar"``), so a short query on a huge grid costs what it explores; a
+        longer one builds the tables (kept with an :class:`OccupancyGrid`) and runs JPS. All are
+        exact.
     max_expansions : int, optional
         Budget of expanded nodes (for JPS: expanded jump points); reaching it gives status
         ``"budget_exhausted"``.

@@ -286,17 +286,19 @@ impl RadiusGrid<'_> {
 mod tests {
     use super::*;
 
+    const AUTO: PathOptions = PathOptions {
+        algorithm: Algorithm::Auto,
+        corner_cutting: false,
+        max_expansions: None,
+        connectivity: None,
+    };
+
     #[test]
     fn auto_resolves_by_dimension_and_corner_rule_and_names_are_checked() {
         let g2 = OccupancyGrid::empty(&[5, 5]).unwrap();
         let g3 = OccupancyGrid::empty(&[3, 3, 3]).unwrap();
         let mut ws = Workspace::default();
-        let o = PathOptions {
-            algorithm: Algorithm::Auto,
-            corner_cutting: false,
-            max_expansions: None,
-            connectivity: None,
-        };
+        let o = AUTO;
         let r = shortest_path(&g2, &[0, 0], &[4, 2], &o, &mut ws, &Interrupt::never()).unwrap();
         assert_eq!(r.algorithm, Algorithm::Jps);
         assert!(r.jump_points.is_some());
@@ -349,12 +351,7 @@ mod tests {
         let grid = OccupancyGrid::from_blocked(&[2048, 2048], walled).unwrap();
         assert!(grid.cells().len() >= PROBE_CELLS);
         let mut ws = Workspace::default();
-        let o = PathOptions {
-            algorithm: Algorithm::Auto,
-            corner_cutting: false,
-            max_expansions: None,
-            connectivity: None,
-        };
+        let o = AUTO;
         let stop = Interrupt::never();
         let short = shortest_path(&grid, &[5, 5], &[10, 10], &o, &mut ws, &stop).unwrap();
         assert_eq!(
