@@ -3,7 +3,7 @@ user guide's pages (docs/guide/*.md, docs/getting_started.md) run with ``--docte
 
 A module whose optional extra is not installed is not collected (its examples would fail on
 the import, not on what they show); the examples run from the clone's root so that the data
-files they read (tests/data, notebooks/data) are found; figures use the Agg backend.
+files they read (tests/data) are found; figures use the Agg backend.
 """
 from __future__ import annotations
 

@@ -63,7 +63,7 @@ CALLS: dict[str, tuple[str, str]] = {
     "paper terrain (1000^3)": ("", "uavplan.maps.paper_3d(1, size=1000)"),
     "fusion (64 scenarios, 1200^2, parallel)": (
         ("g = np.zeros((1200, 1200), bool); g[600, 20:] = True\n"
-         "f = uavplan.fusion\n"
+         "f = uavplan.methods.fusion\n"
          "obs = [[f.MovingObstacle.bounce(radius=2.0, position=(300.0 + k, 600.0), velocity=(0.0, 1.0))] for k in range(64)]"),
         "f.run_fusion_many(g, (10, 10), (1190, 1190), obs)",
     ),

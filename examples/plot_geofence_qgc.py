@@ -16,12 +16,11 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import uavplan
-from uavplan import costs, export, maps
+from uavplan import costs, data, export, maps
 from uavplan.geo import GeoFrame
 from uavplan.plot.baselines import plot_overlay
 
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "notebooks" / "data").is_dir())
-depot = maps.load_ros_map(ROOT / "notebooks" / "data" / "ros" / "depot.yaml")
+depot = maps.load_ros_map(data.path("depot.yaml"))
 earth = GeoFrame.on_map(depot.frame, 47.397742, 8.545594, 488.0)   # PX4's simulator home
 
 # The zone as a GeoJSON FeatureCollection, [lon, lat] (here made from cells for the example).

@@ -8,18 +8,13 @@ Left: both paths on a MovingAI map, with the jump points; right: the nodes each 
 on seeded random block maps of growing size (:func:`uavplan.maps.random_2d`, whose goal is
 always reachable).
 """
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import uavplan
-from uavplan import maps
+from uavplan import data, maps
 from uavplan.plot import plot_path
 
-# The clone's root: the first folder up from here that holds notebooks/data.
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "notebooks" / "data").is_dir())
-
-data = ROOT / "tests" / "data"
-grid = maps.load_movingai(data / "room-64-64-8.map")
+grid = maps.load_movingai(data.path("room-64-64-8.map"))
 start, goal = (2, 2), (61, 60)
 a = uavplan.astar(grid, start, goal)
 j = uavplan.shortest_path(grid, start, goal)

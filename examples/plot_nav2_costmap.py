@@ -9,16 +9,14 @@ blocked squares; added to a base cost of 1 (plain distance) it makes a
 :class:`uavplan.CostGrid` whose optimal path on nav2's depot map keeps farther from the racks
 than the shortest path does (shaded: the inflation cost).
 """
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 import uavplan
-from uavplan import costs, maps
+from uavplan import costs, data, maps
 from uavplan.plot.baselines import plot_overlay
 
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "notebooks" / "data").is_dir())
-depot = maps.load_ros_map(ROOT / "notebooks" / "data" / "ros" / "depot.yaml", as_costs=True)
+depot = maps.load_ros_map(data.path("depot.yaml"), as_costs=True)
 start, goal = (30, 30), (560, 270)
 
 # nav2's defaults on a 5 cm map: inscribed radius 0.1 m (2 cells), cost_scaling_factor 10 / m

@@ -2,22 +2,19 @@
 An OctoMap
 ==========
 
-An OctoMap of a building floor (``notebooks/data/octomap/geb079.bt``, read through the OctoMap
+An OctoMap of a building floor (OctoMap's ``geb079.bt``, shipped as ``uavplan.data.path("geb079.bt")``, read through the OctoMap
 library at its own 8 cm resolution; unknown space is blocked), and method 3 (adaptive-weight A*, Bezier smoothing) across it for a
 UAV of radius 0.12 m. The figure shows the floor from above (the share of blocked voxels per
 column) with the flight, and its speed profile.
 """
-from pathlib import Path
 
 import matplotlib.pyplot as plt
+from uavplan import data
 from uavplan.experiments import mission
 from uavplan.maps import load_octomap
 from uavplan.plot import flight as flight_plot
 
-# The clone's root: the first folder up from here that holds notebooks/data.
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "notebooks" / "data").is_dir())
-
-octomap = ROOT / "notebooks" / "data" / "octomap" / "geb079.bt"
+octomap = data.path("geb079.bt")
 floor = load_octomap(octomap)
 print(f"grid {floor.grid.shape} voxels of {floor.frame.resolution} m, "
       f"{floor.grid.mean():.0%} blocked or unknown, lower corner at {floor.frame.origin} m")

@@ -2,7 +2,7 @@
 A ROS map to a QGroundControl mission
 =====================================
 
-A ROS ``map_server`` map (``notebooks/data/ros/depot.yaml``, 5 cm cells) planned with method 1
+A ROS ``map_server`` map (nav2's depot, shipped as ``uavplan.data.path("depot.yaml")``, 5 cm cells) planned with method 1
 for a UAV of radius 0.25 m, flown within a small quadrotor's limits, placed on the Earth at
 PX4's simulator home and written as a QGroundControl ``.plan``, a MAVLink waypoint file and a
 GeoJSON route (:func:`uavplan.experiments.mission.ros_flight` does each step; the user guide's
@@ -13,15 +13,12 @@ import tempfile
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+from uavplan import data
 from uavplan.experiments import mission
 from uavplan.plot import flight as flight_plot
 
-# The clone's root: the first folder up from here that holds notebooks/data.
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "notebooks" / "data").is_dir())
-
-DATA = ROOT / "notebooks" / "data"  # the maps notebook 04 reads
 out = Path(tempfile.mkdtemp(prefix="uavplan-gallery-"))
-depot = mission.ros_flight(DATA / "ros" / "depot.yaml", (1.5, 1.5), (28.0, 13.5), radius=0.25, altitude=1.5, out=out)
+depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5), radius=0.25, altitude=1.5, out=out)
 flight_plot.flight_figure(depot, title="depot: method 1, radius 0.25 m")
 plt.show()
 

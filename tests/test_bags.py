@@ -1,5 +1,5 @@
 """ROS 2 bags (issue 21, item 3): maps and paths through rosbags, written and read back on the nav2
-depot map (notebooks/data/ros): a bag the test writes with rosbags' own Writer reads into the same
+depot map (uavplan.data): a bag the test writes with rosbags' own Writer reads into the same
 RosMap as the map_server files; what uavplan writes reads back through rosbags' own Reader
 exactly; a nav2 costmap (nav2_msgs/msg/Costmap, its definition carried by the bag, and the
 OccupancyGrid its publisher translates it to) reads as costs.
@@ -10,14 +10,14 @@ import math
 
 import numpy as np
 import pytest
-from uavplan import astar, costs, export, maps
+from uavplan import astar, costs, data, export, maps
 from uavplan.maps.ros import occupancy_costs
 
 rosbags = pytest.importorskip("rosbags")
 from rosbags.rosbag2 import Reader, Writer  # noqa: E402
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: E402
 
-DEPOT = "notebooks/data/ros/depot.yaml"
+DEPOT = data.path("depot.yaml")
 
 COSTMAP_MSG = """
 std_msgs/Header header

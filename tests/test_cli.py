@@ -3,7 +3,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from uavplan import cli, maps
+from uavplan import cli, data, maps
 from uavplan.search import astar
 
 MAP = Path(__file__).resolve().parent / "data" / "random-32-32-20.map"
@@ -69,7 +69,7 @@ def test_reproduce_without_matplotlib_says_what_to_install(tmp_path, monkeypatch
     assert not (tmp_path / "r").exists()
 
 
-DEPOT = Path(__file__).resolve().parents[1] / "notebooks" / "data" / "ros" / "depot.yaml"
+DEPOT = data.path("depot.yaml")
 
 
 def test_plan_flies_a_ros_map_and_writes_a_mission_pymavlink_reads(tmp_path, capsys):

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from uavplan import costs, maps
+from uavplan import costs, data, maps
 from uavplan.maps.ros import occupancy_costs
 from uavplan.methods.terrain_3d import min_height_above_ground
 
@@ -169,7 +169,7 @@ def test_load_ros_map_as_costs_reads_a_costmap_image(tmp_path):
 
 
 def test_depot_costs_block_what_the_grid_blocks():
-    m = maps.load_ros_map("notebooks/data/ros/depot.yaml", as_costs=True)
+    m = maps.load_ros_map(data.path("depot.yaml"), as_costs=True)
     assert m.costs.shape == m.grid.shape and np.array_equal(np.isinf(m.costs), m.grid)
 
 

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 API = ROOT / "docs" / "api"
 MODULES = [
     "uavplan", "uavplan.search", "uavplan.result", "uavplan.postprocess", "uavplan.metrics",
-    "uavplan.maps", "uavplan.maps.blocks", "uavplan.maps.movingai", "uavplan.maps.terrain",
+    "uavplan.maps", "uavplan.data", "uavplan.maps.blocks", "uavplan.maps.movingai", "uavplan.maps.terrain",
     "uavplan.maps.ros", "uavplan.maps.octomap", "uavplan.maps.elevation",
     "uavplan.methods", "uavplan.methods.improved_astar_2d", "uavplan.methods.fusion",
     "uavplan.methods.terrain_3d", "uavplan.geo", "uavplan.flight", "uavplan.export",

@@ -9,10 +9,10 @@ import pytest
 import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from uavplan import fusion
+from uavplan.methods import fusion
 from uavplan.experiments import method2 as fusion_experiments
 from uavplan.experiments.table import Size
-from uavplan.fusion import FusionConfig, MovingObstacle
+from uavplan.methods.fusion import FusionConfig, MovingObstacle
 from uavplan.maps.blocks import paper_2d
 
 IMPROVED = FusionConfig()

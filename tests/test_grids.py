@@ -7,7 +7,8 @@ import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
-from uavplan import OccupancyGrid, fusion, methods, postprocess
+from uavplan import OccupancyGrid, methods, postprocess
+from uavplan.methods import fusion
 from uavplan.maps import load_movingai
 from uavplan.methods import terrain_3d
 

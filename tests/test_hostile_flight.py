@@ -162,7 +162,7 @@ def test_a_long_obstacle_history_is_a_memory_error():
     outgrows the cap after some 160 iterations: a MemoryError (it used to abort), and the
     interpreter goes on."""
     out = _child(
-        "f = uavplan.fusion\n"
+        "f = uavplan.methods.fusion\n"
         "obstacles = [f.MovingObstacle.bounce(radius=0.5, position=(50.0 + (k % 50) * 0.5, 150.0), velocity=(0.0, 0.1))"
         " for k in range(100000)]\n"
         "try:\n    f.run_fusion(np.zeros((200, 200), bool), (2, 2), (197, 2), obstacles)\n    print('finished')\n"
@@ -180,7 +180,7 @@ def test_a_long_obstacle_history_is_a_memory_error():
     [("influence_distance", 1e200), ("repulsion_width", 1e-300), ("repulsive_gain", 1e300), ("attractive_gain", 1e-300)],
 )
 def test_a_field_parameter_beyond_the_finite_range_is_refused(field, value):
-    from uavplan.fusion import FusionConfig
+    from uavplan.methods.fusion import FusionConfig
 
     with pytest.raises(ValueError, match=f"^{field}: "):
         FusionConfig(**{field: value})
@@ -189,7 +189,7 @@ def test_a_field_parameter_beyond_the_finite_range_is_refused(field, value):
 def test_the_fusion_never_returns_a_nan_path():
     """Seeded flights near the ends of the accepted field ranges: every flown position finite,
     or a ValueError (never a NaN path with collisions = 0)."""
-    from uavplan.fusion import FusionConfig, run_fusion
+    from uavplan.methods.fusion import FusionConfig, run_fusion
 
     rng = np.random.default_rng(0)
     grid = rng.random((40, 40)) < 0.15

@@ -129,7 +129,7 @@ INTERRUPTIBLE = {
         """
         grid = np.zeros((1200, 1200), bool); grid[600, 20:] = True
         g = uavplan.OccupancyGrid(grid)
-        f = uavplan.fusion
+        f = uavplan.methods.fusion
         obstacles = [[f.MovingObstacle.bounce(radius=2.0, position=(300.0 + k, 600.0), velocity=(0.0, 1.0))]
                      for k in range(64)]
         def check():

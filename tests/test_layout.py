@@ -90,8 +90,8 @@ def test_the_layout_names_each_method():
     [
         "astar", "astar_many", "OccupancyGrid", "line_of_sight", "metrics.path_length", "metrics.turning_angle",
         "maps.load_movingai", "maps.load_movingai_scenarios", "maps.paper_2d", "maps.random_2d",
-        "methods.traditional_2d", "methods.improved_2d", "methods.mission_3d", "fusion.run_fusion",
-        "terrain.paper_3d", "postprocess.prune_floyd", "postprocess.bspline",
+        "methods.traditional_2d", "methods.improved_2d", "methods.mission_3d", "methods.fusion.run_fusion",
+        "maps.terrain.paper_3d", "postprocess.prune_floyd", "postprocess.bspline",
         *[f"experiments.table{n}" for n in range(1, 12)],
     ],
 )
@@ -100,12 +100,6 @@ def test_public_names_are_kept(name):
     for part in name.split("."):
         value = getattr(value, part)
     assert callable(value)
-
-
-def test_short_module_names_import_the_same_modules():
-    code = "import uavplan.fusion as f, uavplan.terrain as t, uavplan.methods.fusion as mf, uavplan.maps.terrain as mt; print(f is mf and t is mt)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "True"
 
 
 def test_matplotlib_is_not_imported_with_the_package():

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from uavplan import astar
+from uavplan import astar, data
 from uavplan.geo import MapFrame
 from uavplan.maps import (
     load_dem,
@@ -28,7 +28,6 @@ from uavplan.maps import (
     terrain_from_heights,
 )
 
-NOTEBOOK_DATA = Path(__file__).resolve().parents[1] / "notebooks" / "data"
 
 
 @pytest.fixture(scope="session")
@@ -150,7 +149,7 @@ def test_the_nav2_maps(shared_maps, name, shape, origin, occupied, unknown, free
     # The flip: the image's first row is the largest y.
     top_row = np.asarray(Image.open(shared_maps / "ros" / f"{name}.pgm"))[0]
     np.testing.assert_array_equal(m.occupancy[:, -1] == 100, top_row == 0)
-    copy = NOTEBOOK_DATA / "ros" / f"{name}.pgm"
+    copy = data.path(f"{name}.pgm")
     assert _digest(copy) == _digest(shared_maps / "ros" / f"{name}.pgm")
 
 
@@ -245,7 +244,7 @@ def test_the_octomap_sample(shared_maps):
         node = tree.search(centre)
         expected = 0 if node is None else 2 if tree.isNodeOccupied(node) else 1
         assert m.state[tuple(index)] == expected, index
-    assert _digest(NOTEBOOK_DATA / "octomap" / "geb079.bt") == _digest(path)
+    assert _digest(data.path("geb079.bt")) == _digest(path)
 
 
 # --- Elevation ------------------------------------------------------------------------------

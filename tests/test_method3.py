@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import uavplan
 from pathcheck import assert_valid_grid_path
-from uavplan import terrain
+from uavplan.maps import terrain
 from uavplan.experiments import method3 as te
 from uavplan.methods import terrain_3d as p3
 

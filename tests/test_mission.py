@@ -1,25 +1,24 @@
-"""experiments.mission on the maps copied into notebooks/data (so it runs on a clean clone):
+"""experiments.mission on the maps shipped in uavplan.data (so it runs anywhere):
 each flight keeps its radius from the true obstacles, its trajectory keeps the vehicle's
 limits, and pymavlink reads the waypoint file back with the mission's coordinates."""
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
+from uavplan import data
 from uavplan.experiments import mission
 from uavplan.flight import check
 
-DATA = Path(__file__).resolve().parents[1] / "notebooks" / "data"
 
 
 @pytest.fixture(scope="module")
 def flights(tmp_path_factory):
     out = tmp_path_factory.mktemp("missions")
-    depot = mission.ros_flight(DATA / "ros" / "depot.yaml", (1.5, 1.5), (28.0, 13.5), radius=0.25, out=out / "depot")
+    depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5), radius=0.25, out=out / "depot")
     floor = mission.octomap_flight(
-        DATA / "octomap" / "geb079.bt", (-6.16, -0.72, 2.16), (30.48, -1.36, 1.2), radius=0.12, out=out / "floor"
+        data.path("geb079.bt"), (-6.16, -0.72, 2.16), (30.48, -1.36, 1.2), radius=0.12, out=out / "floor"
     )
     return {"depot": (depot, 0.25), "floor": (floor, 0.12)}
 

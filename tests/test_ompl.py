@@ -20,7 +20,7 @@ import uavplan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pathcheck import point_clearances
-from uavplan import terrain
+from uavplan.maps import terrain
 from uavplan.baselines import OMPL_PLANNERS, OmplResult, ompl_plan
 
 PLANNERS = ("RRT", "RRTConnect", "RRTstar", "InformedRRTstar", "BITstar")

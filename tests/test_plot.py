@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import uavplan
-from uavplan import fusion
+from uavplan.methods import fusion
 from uavplan.maps import paper_2d
 from uavplan.methods import improved_2d
 from uavplan.plot import method2, plot_path

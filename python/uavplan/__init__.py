@@ -4,17 +4,13 @@ Grids are indexed ``[x, y]`` / ``[x, y, z]``, nonzero = blocked; paths are ``(N,
 cell units. The tree follows the paper: :mod:`uavplan.methods` holds its three methods,
 :mod:`uavplan.maps` the maps (benchmark readers, the 2D block maps, the 3D terrain),
 :mod:`uavplan.experiments` its tables, and :mod:`uavplan.plot` the figures (imported only when
-asked for: matplotlib is an extra).
+asked for: matplotlib is an extra), and :mod:`uavplan.data` the sample maps the examples read.
 
-``uavplan.fusion`` and ``uavplan.terrain`` are the same modules as
-:mod:`uavplan.methods.fusion` and :mod:`uavplan.maps.terrain`, under their short names.
+``uavplan.fusion`` and ``uavplan.terrain`` are deprecated: import :mod:`uavplan.methods.fusion`
+and :mod:`uavplan.maps.terrain` (docs/changelog.md says why).
 """
-import sys as _sys
-
-from . import baselines, costs, experiments, maps, methods, metrics, postprocess, search
+from . import baselines, costs, data, experiments, maps, methods, metrics, postprocess, search
 from ._core import CostGrid, OccupancyGrid
-from .maps import terrain
-from .methods import fusion
 from .result import PlanResult, Status
 from .search import (
     ALGORITHMS,
@@ -29,9 +25,6 @@ from .search import (
     theta_star,
 )
 
-_sys.modules[__name__ + ".fusion"] = fusion
-_sys.modules[__name__ + ".terrain"] = terrain
-
 __all__ = [
     "ALGORITHMS",
     "CostGrid",
@@ -45,8 +38,8 @@ __all__ = [
     "clearance",
     "cost_to_go",
     "costs",
+    "data",
     "experiments",
-    "fusion",
     "line_of_sight",
     "maps",
     "methods",
@@ -55,7 +48,25 @@ __all__ = [
     "search",
     "shortest_path",
     "shortest_path_many",
-    "terrain",
     "theta_star",
 ]
 __version__ = "0.1.0"
+
+
+
+_DEPRECATED = {"fusion": "uavplan.methods.fusion", "terrain": "uavplan.maps.terrain"}
+
+
+def __getattr__(name: str) -> object:
+    """``uavplan.fusion`` / ``uavplan.terrain``: the deprecated short names, with a warning."""
+    if name in _DEPRECATED:
+        import importlib
+        import warnings
+
+        warnings.warn(
+            f"uavplan.{name} is deprecated and will be removed: import {_DEPRECATED[name]} instead",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return importlib.import_module(_DEPRECATED[name])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

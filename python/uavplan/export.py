@@ -846,9 +846,9 @@ def write_bag_map(bag: PathLike, ros_map: Any, *, topic: str = "/map", frame_id:
     --------
     >>> import tempfile
     >>> from pathlib import Path
-    >>> from uavplan import export, maps
+    >>> from uavplan import data, export, maps
     >>> bag = Path(tempfile.mkdtemp()) / "map_bag"
-    >>> export.write_bag_map(bag, maps.load_ros_map("notebooks/data/ros/tb3_sandbox.yaml"))
+    >>> export.write_bag_map(bag, maps.load_ros_map(data.path("tb3_sandbox.yaml")))
     >>> maps.read_bag_map(bag).frame.origin
     (-10.0, -10.0)
     """

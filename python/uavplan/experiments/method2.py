@@ -613,6 +613,7 @@ def _comparison(
     rows: list[tuple] = []
     changes: list[tuple] = []
     runs = []
+    among: list[Optional[FusionResult]] = []  # per map, the first seeded scenario's flight, for the figure
     remarks = []
     for size, paper_improved, paper_fusion in paper:
         grid, start, goal = paper_2d(size, kind, seed=seed)
@@ -621,6 +622,7 @@ def _comparison(
         label = f"{size}×{size}"
         cell = Size(size, size)
         runs.append((f"{label} {kind}", grid, improved.path, fusion))
+        among.append(None)
         ours_i = (improved.final.length, improved.final.expanded)
         ours_f = (fusion.length, fusion.iterations)
         rows.append(_row(cell, "Improved A* (method 1)", ours_i, paper_improved, improved.final.expanded))
@@ -639,6 +641,7 @@ def _comparison(
             scen, seeds = random_scenarios(grid, start, goal, obstacle_scenarios, max(2, size // 10), seed, config=config)
             moving = run_fusion_many(grid, start, goal, scen, config=config, seeds=seeds)
             reached = [r for r in moving if r.found]
+            among[-1] = moving[0]
             rows.append(
                 (
                     cell,
@@ -703,7 +706,8 @@ def _comparison(
         from ..plot import method2 as plot
 
         path = directory / f"table{number}_fusion_maps_{kind}.png"
-        plot.maps_figure(runs, title=f"Table {number}: improved A* and fusion on the {kind} maps").savefig(path, dpi=120)
+        title = f"Table {number}: improved A* and fusion on the {kind} maps"
+        plot.maps_figure(runs, title=title, moving=among if obstacle_scenarios else None).savefig(path, dpi=120)
         return [path]
 
     return Output(((f"table{number}", table), (f"table{number}_change", change_table)), (), figures), runs

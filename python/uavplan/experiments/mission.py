@@ -57,8 +57,9 @@ class Flight:
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.experiments import mission
-    >>> depot = mission.ros_flight("notebooks/data/ros/depot.yaml", (1.5, 1.5), (28.0, 13.5))
+    >>> depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5))
     >>> depot.result.status, depot.trajectory.feasible, depot.files
     ('found', True, {})
     """
@@ -125,9 +126,10 @@ def ros_flight(
 
     Examples
     --------
+    >>> from uavplan import data
     >>> import tempfile
     >>> from uavplan.experiments import mission
-    >>> f = mission.ros_flight("notebooks/data/ros/depot.yaml", (1.5, 1.5), (28.0, 13.5), out=tempfile.mkdtemp())
+    >>> f = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5), out=tempfile.mkdtemp())
     >>> sorted(f.files), bool(f.radius_cells * f.frame.resolution >= 0.25 - 1e-9)
     (['geojson', 'plan', 'waypoints'], True)
     """
@@ -188,8 +190,9 @@ def octomap_flight(
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.experiments import mission
-    >>> f = mission.octomap_flight("notebooks/data/octomap/geb079.bt", (-6.16, -0.72, 2.16), (30.48, -1.36, 1.2),
+    >>> f = mission.octomap_flight(data.path("geb079.bt"), (-6.16, -0.72, 2.16), (30.48, -1.36, 1.2),
     ...                            radius=0.12)
     >>> f.result.status, f.grid.ndim
     ('found', 3)
@@ -250,8 +253,9 @@ def flight_table(flights: dict[str, Flight]) -> Table:
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.experiments import mission
-    >>> depot = mission.ros_flight("notebooks/data/ros/depot.yaml", (1.5, 1.5), (28.0, 13.5))
+    >>> depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5))
     >>> mission.flight_table({"depot": depot}).column("Feasible")
     ('yes',)
     """

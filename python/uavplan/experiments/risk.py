@@ -12,7 +12,7 @@ less risk: the reference every percentage is against). Each ``w`` gives the path
 under the same model, ``sum_i |step_i| (p_a + p_b) / 2``.
 
 Two maps: a 1024 x 1024 block map (:func:`uavplan.maps.random_2d`, 5 % blocked; 256 x 256 with
-``--quick``) and nav2's depot map (``notebooks/data/ros/depot.yaml``, 604 x 307), each under its
+``--quick``) and nav2's depot map (``uavplan.data.path("depot.yaml")``, 604 x 307), each under its
 own seeded population (:func:`population`). The verdict lines say how much of the shortest
 path's risk the least risky path at most 5 % and 10 % longer removes (:func:`within_budget`:
 bisection on the weight for the front's best supported point within the budget).
@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import data
 from .._core import CostGrid
 from ..maps.blocks import random_2d
 from ..maps.ros import load_ros_map
@@ -58,8 +59,8 @@ WEIGHTS = (REFERENCE_WEIGHT, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 6
 WEIGHTS_QUICK = (REFERENCE_WEIGHT, 0.5, 2.0, 8.0, 32.0, 128.0)
 #: The length budgets of the verdicts: at most 5 % and 10 % longer than the shortest path.
 BUDGETS = (5.0, 10.0)
-#: The depot map of nav2, shipped with the notebooks.
-DEPOT = Path(__file__).resolve().parents[3] / "notebooks" / "data" / "ros" / "depot.yaml"
+#: The depot map of nav2, shipped with the package (:mod:`uavplan.data`).
+DEPOT = data.path("depot.yaml")
 #: The depot's start and goal: free cells 12 cells in from its lower-left and upper-right corners.
 DEPOT_QUERY = ((12, 12), (590, 294))
 _PUBLISHED = "not in the paper; published: 72 % less ground risk for a 6 % longer path (Drones 2025, 9(10):666)"
@@ -320,11 +321,11 @@ _LABELS = {"blocks": "Block map", "depot": "nav2 depot"}
 
 
 def _maps() -> tuple[str, ...]:
-    """The report's maps: the depot only where its file and the ``ros`` extra are (a clone has them)."""
+    """The report's maps: the depot only where the ``ros`` extra (PyYAML, Pillow) reads it."""
     import importlib.util
 
     readable = all(importlib.util.find_spec(m) is not None for m in ("yaml", "PIL"))
-    return ("blocks", "depot") if readable and DEPOT.is_file() else ("blocks",)
+    return ("blocks", "depot") if readable else ("blocks",)
 
 
 def _report(settings: Settings, cache: dict) -> Output:

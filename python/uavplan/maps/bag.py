@@ -74,8 +74,8 @@ def read_bag_map(
     --------
     >>> import tempfile
     >>> from pathlib import Path
-    >>> from uavplan import export, maps
-    >>> depot = maps.load_ros_map("notebooks/data/ros/depot.yaml")
+    >>> from uavplan import data, export, maps
+    >>> depot = maps.load_ros_map(data.path("depot.yaml"))
     >>> bag = Path(tempfile.mkdtemp()) / "depot_bag"
     >>> export.write_bag_map(bag, depot)
     >>> m = maps.read_bag_map(bag)

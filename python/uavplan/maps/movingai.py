@@ -43,8 +43,8 @@ class Scenario:
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> s = maps.load_movingai_scenarios("tests/data/random-32-32-20-random-1.scen")[0]
+    >>> from uavplan import data, maps
+    >>> s = maps.load_movingai_scenarios(data.path("random-32-32-20-random-1.scen"))[0]
     >>> s.start, s.goal, s.optimal, s.decimals, s.map_name
     ((5, 16), (31, 24), 31.3137085, 8, 'random-32-32-20.map')
     """
@@ -91,8 +91,8 @@ def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> grid = maps.load_movingai("tests/data/random-32-32-20.map")
+    >>> from uavplan import data, maps
+    >>> grid = maps.load_movingai(data.path("random-32-32-20.map"))
     >>> grid.shape, grid.dtype, int(grid.sum())
     ((32, 32), dtype('bool'), 205)
     """
@@ -137,9 +137,9 @@ def load_movingai_scenarios(path: str | os.PathLike[str]) -> list[Scenario]:
     Examples
     --------
     >>> import uavplan
-    >>> from uavplan import maps
-    >>> grid = maps.load_movingai("tests/data/random-32-32-20.map")
-    >>> scenarios = maps.load_movingai_scenarios("tests/data/random-32-32-20-random-1.scen")
+    >>> from uavplan import data, maps
+    >>> grid = maps.load_movingai(data.path("random-32-32-20.map"))
+    >>> scenarios = maps.load_movingai_scenarios(data.path("random-32-32-20-random-1.scen"))
     >>> s = scenarios[-1]
     >>> bool(abs(uavplan.astar(grid, s.start, s.goal).cost - s.optimal) < 10 ** -s.decimals)
     True

@@ -44,8 +44,8 @@ class OctoMap:
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> m = maps.load_octomap("notebooks/data/octomap/geb079.bt", resolution=0.32)
+    >>> from uavplan import data, maps
+    >>> m = maps.load_octomap(data.path("geb079.bt"), resolution=0.32)
     >>> m.grid.shape == m.state.shape, m.tree_resolution, bool(m.unknown.any())
     (True, 0.08, True)
     """
@@ -101,8 +101,8 @@ def load_octomap(
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> coarse = maps.load_octomap("notebooks/data/octomap/geb079.bt", resolution=0.16)
+    >>> from uavplan import data, maps
+    >>> coarse = maps.load_octomap(data.path("geb079.bt"), resolution=0.16)
     >>> coarse.tree_resolution, coarse.frame.resolution, coarse.grid.ndim
     (0.08, 0.16, 3)
     """

@@ -60,8 +60,8 @@ class RosMap:
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> m = maps.load_ros_map("notebooks/data/ros/tb3_sandbox.yaml")
+    >>> from uavplan import data, maps
+    >>> m = maps.load_ros_map(data.path("tb3_sandbox.yaml"))
     >>> m.mode, m.grid.shape == m.occupancy.shape, bool(m.unknown.any()), m.frame.origin
     ('trinary', True, True, (-10.0, -10.0))
     """
@@ -164,16 +164,16 @@ def load_ros_map(
 
     Examples
     --------
-    >>> from uavplan import maps
-    >>> m = maps.load_ros_map("notebooks/data/ros/depot.yaml")
+    >>> from uavplan import data, maps
+    >>> m = maps.load_ros_map(data.path("depot.yaml"))
     >>> m.grid.shape, m.frame.resolution, m.frame.origin
     ((604, 307), 0.05, (0.0, 0.0))
-    >>> sandbox = maps.load_ros_map("notebooks/data/ros/tb3_sandbox.yaml")
-    >>> free = maps.load_ros_map("notebooks/data/ros/tb3_sandbox.yaml", unknown_as_free=True)
+    >>> sandbox = maps.load_ros_map(data.path("tb3_sandbox.yaml"))
+    >>> free = maps.load_ros_map(data.path("tb3_sandbox.yaml"), unknown_as_free=True)
     >>> bool(free.grid.sum() < sandbox.grid.sum())
     True
     >>> import numpy as np
-    >>> costed = maps.load_ros_map("notebooks/data/ros/depot.yaml", as_costs=True)
+    >>> costed = maps.load_ros_map(data.path("depot.yaml"), as_costs=True)
     >>> bool((np.isinf(costed.costs) == costed.grid).all())     # a trinary map: free or blocked
     True
     """

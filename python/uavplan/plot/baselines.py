@@ -23,8 +23,8 @@ _STYLES = {
     "optimal": ("tab:blue", "-"),
     "theta_star": ("tab:green", "--"),
     "theta_star_bspline": ("tab:green", "-"),
-    "lazy_theta_star": ("tab:olive", "--"),
-    "lazy_theta_star_bspline": ("tab:olive", "-"),
+    "lazy_theta_star": ("tab:purple", "--"),
+    "lazy_theta_star_bspline": ("tab:purple", "-"),
     "anya": ("black", "-."),
 }
 
@@ -111,16 +111,17 @@ def baselines_2d_figure(
 
     columns = 4
     rows = -(-len(paper_maps) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 4.4 * rows), squeeze=False)
+    # Constrained layout gives every panel's title its own room (tight_layout let the second row's
+    # titles overlap the first row's maps) and puts the legend below the panels.
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 4.4 * rows + 0.6), squeeze=False, layout="constrained")
     for ax, (label, grid, results) in zip(axes.flat, paper_maps):
         plot_overlay(ax, grid, results, labels=labels, title=label)
     for ax in axes.flat[len(paper_maps) :]:
         ax.axis("off")
     handles, names = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, [n.rsplit(" (", 1)[0] for n in names], loc="lower center", ncol=4, fontsize=9)
+    fig.legend(handles, [n.rsplit(" (", 1)[0] for n in names], loc="outside lower center", ncol=4, fontsize=9)
     if title:
         fig.suptitle(title)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.97))
     return fig
 
 

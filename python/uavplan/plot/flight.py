@@ -86,8 +86,9 @@ def plot_mission(flight: Flight, *, ax: Any = None, title: str | None = None) ->
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.experiments import mission
-    >>> depot = mission.ros_flight("notebooks/data/ros/depot.yaml", (1.5, 1.5), (28.0, 13.5))
+    >>> depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5))
     >>> from uavplan.plot import flight
     >>> flight.plot_mission(depot).get_xlabel()
     'x (m)'
@@ -132,8 +133,9 @@ def flight_figure(flight: Flight, *, title: str | None = None) -> Any:
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.experiments import mission
-    >>> depot = mission.ros_flight("notebooks/data/ros/depot.yaml", (1.5, 1.5), (28.0, 13.5))
+    >>> depot = mission.ros_flight(data.path("depot.yaml"), (1.5, 1.5), (28.0, 13.5))
     >>> from uavplan.plot import flight
     >>> len(flight.flight_figure(depot, title="depot").axes)
     2

@@ -79,8 +79,8 @@ def plot_map(
             label = "B-spline (fell back to polyline)" if result.smooth.fallback else "B-spline"
             ax.plot(*result.smooth.points.T, "-", color="tab:red", lw=2.0, label=label)
         start, goal = result.raw[0], result.raw[-1]
-        ax.plot(*start, "s", color="black", ms=6)
-        ax.plot(*goal, "*", color="black", ms=10)
+        ax.plot(*start, "s", color="black", ms=6, clip_on=False, zorder=5)  # whole in a corner cell
+        ax.plot(*goal, "*", color="black", ms=10, clip_on=False, zorder=5)
     ax.set_xlim(-0.5, nx - 0.5)
     ax.set_ylim(-0.5, ny - 0.5)
     ax.set_aspect("equal")

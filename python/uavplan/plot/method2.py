@@ -31,11 +31,12 @@ def _draw_grid(ax: Any, grid: Any, *, fontsize: float | None = None) -> None:
 
 
 def _draw_ends(ax: Any, result: FusionResult) -> None:
-    """Start and goal markers: the flight's first point and the global plan's goal."""
+    """Start and goal markers: the flight's first point and the global plan's goal, drawn whole
+    where they sit on the map's edge or corner."""
     if len(result.path):
-        ax.plot(*result.path[0], "s", color="black", ms=6, zorder=5, label="start")
+        ax.plot(*result.path[0], "s", color="black", ms=6, zorder=5, clip_on=False, label="start")
     if result.plan.found:
-        ax.plot(*result.plan.grid_path[-1], "*", color="black", ms=11, zorder=5, label="goal")
+        ax.plot(*result.plan.grid_path[-1], "*", color="black", ms=11, zorder=5, clip_on=False, label="goal")
 
 
 def _obstacle_label(k: int, result: FusionResult) -> str:
@@ -59,11 +60,18 @@ def _surface_distances(result: FusionResult) -> np.ndarray:
     return np.linalg.norm(centres - _uav_at_iterations(result)[:, None, :], axis=2) - radii
 
 
-def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, title: str | None = None, columns: int = 4) -> Any:
+def maps_figure(
+    runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]],
+    *,
+    title: str | None = None,
+    columns: int = 4,
+    moving: Sequence[FusionResult | None] | None = None,
+) -> Any:
     """A figure with one panel per map of method 2.
 
     Each panel: the grid, the improved A* (method 1) path, the fusion's A* grid path, its
-    optimised polyline, the flown path, start and goal.
+    optimised polyline, the flown path, start and goal; with ``moving``, also a flight among
+    moving obstacles, each obstacle's track and its disc where it came closest to the UAV.
 
     Parameters
     ----------
@@ -74,33 +82,43 @@ def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, ti
         The figure's title.
     columns : int, default 4
         Panels per row.
+    moving : sequence of FusionResult or None, optional
+        Per panel, a flight of the same map among moving obstacles (None: none drawn there), as
+        the Table 6-7 reports draw their first seeded scenario.
 
     Returns
     -------
     matplotlib.figure.Figure
         The figure.
 
+    Raises
+    ------
+    ValueError
+        If ``moving`` does not have one entry per run.
+
     Examples
     --------
     >>> from uavplan import maps
     >>> from uavplan.methods import run_fusion
     >>> grid, start, goal = maps.paper_2d(20, "complex")
-    >>> flight = run_fusion(grid, start, goal, 2, seed=4)
+    >>> static, among = run_fusion(grid, start, goal), run_fusion(grid, start, goal, 2, seed=4)
     >>> from uavplan.methods import improved_2d
     >>> from uavplan.plot import method2
-    >>> fig = method2.maps_figure([("20 complex", grid, improved_2d(grid, start, goal).path, flight)])
-    >>> len(fig.axes)
-    1
+    >>> fig = method2.maps_figure([("20 complex", grid, improved_2d(grid, start, goal).path, static)], moving=[among])
+    >>> len(fig.axes), len(fig.axes[0].patches)          # one disc per moving obstacle
+    (1, 2)
     """
     import matplotlib.pyplot as plt
 
+    if moving is not None and len(moving) != len(runs):
+        raise ValueError(f"moving: expected one flight (or None) per run, {len(runs)}, got {len(moving)}")
     rows = max(1, -(-len(runs) // columns))
     width = min(columns, max(1, len(runs)))
     height = 3.6 * rows + (0.4 if title else 0.0)  # room for the suptitle
     fig, axes = plt.subplots(rows, width, figsize=(3.4 * width, height), squeeze=False, layout="constrained")
     for ax in axes.flat[len(runs):]:
         ax.axis("off")
-    for ax, (label, grid, improved, fusion) in zip(axes.flat, runs):
+    for i, (ax, (label, grid, improved, fusion)) in enumerate(zip(axes.flat, runs)):
         _draw_grid(ax, grid, fontsize=7)
         if fusion.plan.found:
             cells = fusion.plan.grid_path
@@ -110,6 +128,10 @@ def maps_figure(runs: Sequence[tuple[str, Any, np.ndarray, FusionResult]], *, ti
             ax.plot(fusion.path[:, 0], fusion.path[:, 1], color="tab:orange", lw=1.6, label="fusion (flown)")
         if len(improved):
             ax.plot(improved[:, 0], improved[:, 1], color="tab:blue", lw=1.2, label="improved A*")
+        among = None if moving is None else moving[i]
+        if among is not None:
+            ax.plot(among.path[:, 0], among.path[:, 1], color="tab:green", lw=1.2, ls="--", label="fusion, moving obstacles")
+            _draw_obstacles(ax, among, labels=False)
         _draw_ends(ax, fusion)
         ax.set_title(label, fontsize=9)
     if runs:
@@ -154,26 +176,33 @@ def draw_flight(ax: Any, grid: Any, result: FusionResult, *, obstacle_trails: bo
     >>> len(ax.patches)                 # one disc per obstacle
     2
     """
-    from matplotlib.patches import Circle
-
     _draw_grid(ax, grid)
     if result.plan.found:
         poly = result.plan.polyline
         ax.plot(poly[:, 0], poly[:, 1], color="0.5", lw=1.0, ls="--", label="optimised global path")
     ax.plot(result.path[:, 0], result.path[:, 1], color="tab:orange", lw=1.5, label="UAV path")
     _draw_ends(ax, result)
-    positions = result.obstacle_positions
-    if len(positions) and result.obstacles:
-        closest = _surface_distances(result).argmin(axis=0)
-        uav = _uav_at_iterations(result)
-        for k, obstacle in enumerate(result.obstacles):
-            colour = _OBSTACLE_COLOURS[k % len(_OBSTACLE_COLOURS)]
-            track = positions[:, k] if obstacle_trails else positions[closest[k] : closest[k] + 1, k]
-            ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.7, label=_obstacle_label(k, result))
-            ax.add_patch(Circle(tuple(positions[closest[k], k]), obstacle.radius, color=colour, alpha=0.55))
-            ax.plot(*uav[closest[k]], "x", color=colour, ms=6)
+    _draw_obstacles(ax, result, trails=obstacle_trails)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, framealpha=0.8)
     return ax
+
+
+def _draw_obstacles(ax: Any, result: FusionResult, *, trails: bool = True, labels: bool = True) -> None:
+    """Each moving obstacle of a flight: its track, its disc where it came closest to the UAV and
+    the UAV's position then (x); named in the legend with ``labels``."""
+    from matplotlib.patches import Circle
+
+    positions = result.obstacle_positions
+    if not (len(positions) and result.obstacles):
+        return
+    closest = _surface_distances(result).argmin(axis=0)
+    uav = _uav_at_iterations(result)
+    for k, obstacle in enumerate(result.obstacles):
+        colour = _OBSTACLE_COLOURS[k % len(_OBSTACLE_COLOURS)]
+        track = positions[:, k] if trails else positions[closest[k] : closest[k] + 1, k]
+        ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.7, label=_obstacle_label(k, result) if labels else None)
+        ax.add_patch(Circle(tuple(positions[closest[k], k]), obstacle.radius, color=colour, alpha=0.55))
+        ax.plot(*uav[closest[k]], "x", color=colour, ms=6)
 
 
 def animation_frames(result: FusionResult, frames: int = 60) -> np.ndarray:

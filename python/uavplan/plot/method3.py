@@ -126,7 +126,7 @@ def plot_paths(ax: Any, paths: Mapping[str, np.ndarray], points: np.ndarray | No
     if points is not None:
         m = np.asarray(points, dtype=float)
         coords = (m[:, 0], m[:, 1], m[:, 2]) if three else (m[:, 0], m[:, 1])
-        ax.scatter(*coords, color="black", s=18, zorder=6, **({"depthshade": False} if three else {}))
+        ax.scatter(*coords, color="black", s=18, zorder=6, **({"depthshade": False} if three else {"clip_on": False}))
     ax.legend(loc="upper left", fontsize=8)
     return ax
 

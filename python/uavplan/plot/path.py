@@ -19,7 +19,9 @@ def plot_path(
 ) -> Any:
     """Draw a 2D grid and a path on it, with its start and goal.
 
-    Blocked cells are dark, x to the right; nothing is drawn for an empty path.
+    Blocked cells are dark, x to the right; nothing is drawn for an empty path. The start and
+    goal markers are drawn whole on the map's edge, and a new figure keeps its axis labels
+    however wide the map.
 
     Parameters
     ----------
@@ -67,12 +69,14 @@ def plot_path(
         raise ValueError(f"grid: plot_path draws 2D grids [x, y], got shape {cells.shape}")
     path = _points(result_or_path)
     if ax is None:
-        _, ax = plt.subplots(figsize=(5, 5 * cells.shape[1] / max(cells.shape[0], 1)))
+        # Constrained layout and room below the map keep the axis labels in the figure on a wide map.
+        _, ax = plt.subplots(figsize=(5, 5 * cells.shape[1] / max(cells.shape[0], 1) + 0.8), layout="constrained")
     _draw_cells(ax, cells, origin="lower" if y_axis == "up" else "upper")
     if len(path):
         ax.plot(*path.T, "-", color="tab:orange", lw=1.4, label=label or "path")
-        ax.plot(*path[0], "o", color="tab:green", ms=6, label="start")
-        ax.plot(*path[-1], "*", color="tab:red", ms=9, label="goal")
+        # Not clipped by the axes: a start or goal in a corner cell is drawn whole.
+        ax.plot(*path[0], "o", color="tab:green", ms=6, clip_on=False, zorder=5, label="start")
+        ax.plot(*path[-1], "*", color="tab:red", ms=9, clip_on=False, zorder=5, label="goal")
         ax.legend(loc="best", fontsize=7)
     ax.set_xlabel("x (cells)")
     ax.set_ylabel("y (cells)")
