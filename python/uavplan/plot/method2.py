@@ -189,7 +189,7 @@ def draw_flight(ax: Any, grid: Any, result: FusionResult, *, obstacle_trails: bo
 
 def _draw_obstacles(ax: Any, result: FusionResult, *, trails: bool = True, labels: bool = True) -> None:
     """Each moving obstacle of a flight: its track, its disc where it came closest to the UAV and
-    the UAV's position then (x); named in the legend with ``labels``."""
+    the UAV's position then (x); each named in the legend with ``labels``, else one entry for all."""
     from matplotlib.patches import Circle
 
     positions = result.obstacle_positions
@@ -200,7 +200,7 @@ def _draw_obstacles(ax: Any, result: FusionResult, *, trails: bool = True, label
     for k, obstacle in enumerate(result.obstacles):
         colour = _OBSTACLE_COLOURS[k % len(_OBSTACLE_COLOURS)]
         track = positions[:, k] if trails else positions[closest[k] : closest[k] + 1, k]
-        ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.7, label=_obstacle_label(k, result) if labels else None)
+        ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.7, label=_obstacle_label(k, result) if labels else "moving obstacles" if k == 0 else None)
         ax.add_patch(Circle(tuple(positions[closest[k], k]), obstacle.radius, color=colour, alpha=0.55))
         ax.plot(*uav[closest[k]], "x", color=colour, ms=6)
 
