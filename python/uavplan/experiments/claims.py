@@ -29,6 +29,7 @@ __all__ = [
     "compare",
     "decide",
     "load_claims",
+    "run_times_line",
     "stability",
     "stability_line",
     "stability_markdown",
@@ -640,3 +641,42 @@ def stability_markdown(record: Mapping[str, Any]) -> str:
         mark = "yes" if c["stable"] else "**no: a decided verdict changes**" if c["changes"] else "no"
         lines.append(f"| {c['statement']} (`{c['id']}`) | {c['report']} | " + " | ".join(c["verdicts"][s] for s in seeds) + f" | {mark} |")
     return "\n".join(lines) + "\n"
+
+
+def run_times_line(full: Mapping[str, Any], quick: Mapping[str, Any]) -> str:
+    """The README's set-up line: how long the main job took, in full and with ``--quick``.
+
+    Read from two ``claims.json`` records (their ``run`` entries: command, seconds and machine),
+    the committed full run and a quick one, so the README's times are the recorded ones.
+
+    Parameters
+    ----------
+    full, quick : mapping
+        Records of :func:`load_claims`: a full run and a ``--quick`` run.
+
+    Returns
+    -------
+    str
+        One line of Markdown.
+
+    Raises
+    ------
+    ValueError
+        If ``full`` is a quick run or ``quick`` is not.
+
+    Examples
+    --------
+    >>> from uavplan.experiments.claims import run_times_line
+    >>> run = lambda quick, s: {"quick": quick, "run": {"command": "uavplan reproduce", "seconds": s, "machine": "2 cores"}}
+    >>> run_times_line(run(False, 2153.2), run(True, 305.1))
+    'Recorded times: the full run 36 min (2153 s), `--quick` 5 min (305 s), on 2 cores.'
+    """
+    if full.get("quick") or not quick.get("quick"):
+        raise ValueError("full, quick: expected a full run's record and a --quick run's record, in that order")
+    times = [(r["run"]["seconds"], r["run"]["machine"]) for r in (full, quick)]
+    machines = {m for _, m in times}
+    where = f", on {times[0][1]}" if len(machines) == 1 else f" (full on {times[0][1]}, quick on {times[1][1]})"
+    return (
+        f"Recorded times: the full run {times[0][0] / 60:.0f} min ({times[0][0]:.0f} s), "
+        f"`--quick` {times[1][0] / 60:.0f} min ({times[1][0]:.0f} s){where}."
+    )
