@@ -54,19 +54,11 @@ __version__ = "0.1.0"
 
 
 
-_DEPRECATED = {"fusion": "uavplan.methods.fusion", "terrain": "uavplan.maps.terrain"}
-
 
 def __getattr__(name: str) -> object:
     """``uavplan.fusion`` / ``uavplan.terrain``: the deprecated short names, with a warning."""
-    if name in _DEPRECATED:
-        import importlib
-        import warnings
+    from ._deprecated import MODULES, module
 
-        warnings.warn(
-            f"uavplan.{name} is deprecated and will be removed: import {_DEPRECATED[name]} instead",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return importlib.import_module(_DEPRECATED[name])
+    if name in MODULES:
+        return module(name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
