@@ -23,7 +23,7 @@ print(f"{flight.status} in {flight.time_to_goal:.1f} s, {flight.iterations} step
       f"{flight.collisions} collisions, closest approach to a moving disc "
       f"{flight.min_clearance_moving:.2f} cells, field active for {flight.apf_iterations} steps")
 
-fig, ax = plt.subplots(figsize=(5.5, 5.5))
+fig, ax = plt.subplots(figsize=(8, 5.5), layout="constrained")  # room for the legend beside the map
 method2.draw_flight(ax, grid, flight)
 plt.show()
 
