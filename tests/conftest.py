@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 from hypothesis import settings
-from uavplan.maps import movingai_dir
+from uavplan.maps import movingai_dir, movingai_dir_searched
 
 settings.register_profile("ci", derandomize=True)
 if os.environ.get("CI"):
@@ -26,10 +26,8 @@ def movingai() -> Path:
     """
     directory = movingai_dir()
     if directory is None or not ((directory / "2d").is_dir() and (directory / "3d").is_dir()):
-        message = (
-            "MovingAI maps not found: set UAVPLAN_MOVINGAI_DIR to the folder holding 2d/ and 3d/ "
-            f"(looked at {directory})"
-        )
+        found = "" if directory is None else f" ({directory} has no 2d/ and 3d/)"
+        message = f"MovingAI maps not found{found}: {movingai_dir_searched()}"
         if os.environ.get("UAVPLAN_REQUIRE_MAPS") == "1":
             pytest.fail(message)
         pytest.skip(message)

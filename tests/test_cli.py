@@ -37,7 +37,7 @@ def test_plan_reports_no_path_with_exit_code_1(tmp_path, capsys):
     "argv, message",
     [
         (["plan", str(MAP), "--start", "0,0", "--goal", "99,31"], "goal"),
-        (["plan", "missing.map", "--start", "0,0", "--goal", "1,1"], "No such file"),
+        (["plan", "missing.map", "--start", "0,0", "--goal", "1,1"], "map: no such file"),
         (["reproduce", "--tables", "12"], "tables"),
     ],
 )

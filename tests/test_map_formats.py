@@ -25,6 +25,7 @@ from uavplan.maps import (
     load_octomap,
     load_ros_map,
     movingai_dir,
+    movingai_dir_searched,
     terrain_from_heights,
 )
 
@@ -37,7 +38,8 @@ def shared_maps() -> Path:
     found = movingai_dir()
     directory = None if found is None else found.parent
     if directory is None or not ((directory / "ros").is_dir() and (directory / "octomap").is_dir()):
-        message = f"shared maps (ros/, octomap/) not found beside the MovingAI maps (looked at {directory})"
+        beside = "" if directory is None else f" in {directory}"
+        message = f"shared maps (ros/, octomap/) not found beside the MovingAI maps{beside}: {movingai_dir_searched()}"
         if os.environ.get("UAVPLAN_REQUIRE_MAPS") == "1":
             pytest.fail(message)
         pytest.skip(message)

@@ -2,70 +2,236 @@
 from __future__ import annotations
 
 import argparse
+import functools
+import math
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 __all__ = ["main"]
 
 
-def _cell(text: str) -> tuple[int, ...]:
+def _point(text: str) -> tuple[float, ...]:
+    """``--start``/``--goal``/``--via``: 2 or 3 numbers (cells, or metres with ``--units m``)."""
     try:
-        cell = tuple(int(v) for v in text.split(","))
+        point = tuple(float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected integers separated by commas such as 3,4 or 3,4,5, got {text!r}") from None
-    if len(cell) not in (2, 3):
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas such as 3,4 or 3,4,5, got {text!r}") from None
+    if len(point) not in (2, 3):
         raise argparse.ArgumentTypeError(f"expected 2 or 3 coordinates, got {text!r}")
-    return cell
+    return point
 
 
-def _load_map(path: str):
-    """(grid, metric frame or None) of a map file: MovingAI .map/.3dmap, a .npy array (nonzero =
-    blocked), a ROS map_server .yaml or an OctoMap .bt/.ot (those two carry their frame)."""
-    from . import maps
+def _load_map(args: argparse.Namespace):
+    """(grid, metric frame or None) of the map file: MovingAI .map/.3dmap, a .npy array
+    (nonzero = blocked, or ``>= --threshold``), a ROS map_server .yaml or an OctoMap .bt/.ot
+    (those two carry their frame); ``--threshold`` and ``--unknown-as-free`` where the format
+    has values and unknown cells."""
+    from . import OccupancyGrid, maps
 
-    p = Path(path)
+    p = Path(args.map)
+    if not p.is_file():
+        raise FileNotFoundError(f"map: no such file {str(p)!r}")
+    unknown = "free" if args.unknown_as_free else None
     if p.suffix == ".npy":
         import numpy as np
 
-        return np.load(p, allow_pickle=False), None
+        values = np.load(p, allow_pickle=False)
+        if args.threshold is None and unknown is None:
+            return values, None
+        return OccupancyGrid(values, threshold=args.threshold, unknown=unknown).to_numpy(), None
     if p.suffix in (".yaml", ".yml"):
-        m = maps.load_ros_map(p)
-        return m.grid, m.frame
+        m = maps.load_ros_map(p, unknown_as_free=args.unknown_as_free)
+        if args.threshold is None:
+            return m.grid, m.frame
+        if not 0 < args.threshold <= 100:
+            raise ValueError(f"--threshold: a ROS map's values are 0..100 (-1 unknown); expected 0 < threshold <= 100, got {args.threshold}")
+        grid = OccupancyGrid(m.occupancy, threshold=args.threshold, unknown=unknown or "blocked")
+        return grid.to_numpy(), m.frame
+    if args.threshold is not None:
+        raise ValueError(f"--threshold: {p.name} is read as blocked or free; a threshold applies to .npy values and ROS maps")
     if p.suffix in (".bt", ".ot"):
-        m = maps.load_octomap(p)
+        m = maps.load_octomap(p, unknown_as_free=args.unknown_as_free)
         return m.grid, m.frame
+    if args.unknown_as_free:
+        raise ValueError(f"--unknown-as-free: a MovingAI map such as {p.name} has no unknown cells")
     return maps.load_movingai(p), None
 
 
 METHODS = ("shortest", "astar", "traditional_2d", "improved_2d", "plan_3d", "mission_3d")
 OUTPUTS = {".plan": "QGroundControl plan", ".waypoints": "MAVLink QGC WPL 110", ".geojson": "GeoJSON route"}
+#: ``--out`` suffixes that write the planned path itself (in the ``--units``) or its figure.
+PATH_OUTPUTS = {".csv": "path, CSV", ".npy": "path, NumPy", ".png": "figure"}
+CURVED = ("improved_2d", "plan_3d", "mission_3d")
+
+
+@dataclass(frozen=True)
+class _Query:
+    """The ``plan`` command's arguments, every one checked before planning and in cells."""
+
+    start: tuple[int, ...]
+    goal: tuple[int, ...]
+    via: tuple[tuple[int, ...], ...]
+    radius: float
+    max_curvature: Optional[float]
+    metres: Any  # the MapFrame paths are written in with --units m, else None
+    cell: Optional[float]  # metres per cell for flying, None when nothing is flown
+    vehicle: Any
+    earth: Any  # the GeoFrame of --origin, None when nothing needs it
+    outputs: tuple[Path, ...]
 
 
 def _plan(args: argparse.Namespace) -> int:
-    grid, frame = _load_map(args.map)
-    grid = _with_layers(args, grid, frame)
-    result, waypoints, curve = _run_method(args, grid)
+    grid, frame = _load_map(args)
+    query = _checked(args, grid, frame)
+    grid = _with_layers(args, grid, query.earth)
+    result, waypoints, curve = _run_method(args, grid, query)
+    metres = (lambda cells: f" ({cells * query.metres.resolution:.4f} m)") if query.metres is not None else (lambda cells: "")
     print(f"method:     {args.method}" + (f" ({result.algorithm})" if hasattr(result, "algorithm") else ""))
     print(f"status:     {result.status}")
     if result.found:
         if hasattr(result, "cost"):
             print(f"cost:       {result.cost:.6f}")
-        print(f"length:     {result.length:.6f}")
+        print(f"length:     {result.length:.6f}" + metres(result.length))
         print(f"turning:    {result.turning_angle_deg:.1f} deg")
-        print(f"clearance:  {result.min_clearance:.4f} cells")
+        print(f"clearance:  {result.min_clearance:.4f} cells" + metres(result.min_clearance))
+    elif getattr(result, "message", ""):
+        print(f"message:    {result.message}")
     if hasattr(result, "expanded"):
         print(f"expanded:   {result.expanded}")
     print(f"time:       {result.elapsed_s * 1e3:.3f} ms")
     if not result.found:
         return 1
-    if args.out is not None or args.vehicle is not None:
-        return _fly(args, frame, waypoints, curve)
+    for out in query.outputs:
+        if out.suffix in PATH_OUTPUTS:
+            _write_path(out, grid, curve, query.metres)
+    if query.vehicle is not None:
+        return _fly(args, query, frame, grid, waypoints, curve)
     return 0
 
 
-def _with_layers(args: argparse.Namespace, grid, frame):
+def _checked(args: argparse.Namespace, grid, frame) -> _Query:
+    """Every ``plan`` argument checked against the map before any search (exit 2 on a bad one)."""
+    import numpy as np
+
+    from .experiments.mission import QUADROTOR
+
+    shape = np.shape(grid)
+    if args.units == "m":
+        if frame is None:
+            raise ValueError(
+                f"--units m: {Path(args.map).name} has no metric frame (MovingAI and .npy maps are in cells); "
+                "give cells, or a ROS .yaml / OctoMap map"
+            )
+        if args.cell_size is not None:
+            raise ValueError(f"--cell-size: with --units m the map's frame gives the metres per cell ({frame.resolution} m)")
+        if frame.ndim == 3 and frame.vertical_resolution != frame.resolution:
+            raise ValueError("--units m: the map's cells are not cubes; give cells")
+        to_cells = functools.partial(_metric_cell, frame=frame, shape=shape)
+        scale = frame.resolution
+    else:
+        to_cells, scale = _integral_cell, 1.0
+    if args.radius < 0 or not math.isfinite(args.radius):
+        raise ValueError(f"--radius: expected a finite number >= 0 ({args.units}), got {args.radius}")
+    if args.acceptance_radius < 0 or not math.isfinite(args.acceptance_radius):
+        raise ValueError(f"--acceptance-radius: expected a finite number >= 0 (metres), got {args.acceptance_radius}")
+    if args.via and args.method != "mission_3d":
+        raise ValueError("--via: only mission_3d visits waypoints")
+    if args.max_curvature is not None:
+        if args.method not in CURVED:
+            raise ValueError(f"--max-curvature: only {', '.join(CURVED)} smooth within a curvature bound, not {args.method}")
+        if not (args.max_curvature > 0 and math.isfinite(args.max_curvature)):
+            raise ValueError(f"--max-curvature: expected a finite number > 0 (1/{args.units}), got {args.max_curvature}")
+    outputs = tuple(args.out)
+    for out in outputs:
+        _check_output(out, len(shape))
+    missions = [o for o in outputs if o.suffix in OUTPUTS]
+    vehicle = _vehicle_of(args.vehicle) if args.vehicle is not None else (QUADROTOR if missions else None)
+    cell = None
+    if vehicle is not None:
+        cell = args.cell_size if args.cell_size is not None else (frame.resolution if frame is not None else None)
+        if cell is None:
+            raise ValueError("--cell-size: this map has no metric frame; give the cell size in metres")
+    needs_earth = "--out" if missions else "--geofence" if args.geofence is not None else None
+    return _Query(
+        start=to_cells("--start", args.start),
+        goal=to_cells("--goal", args.goal),
+        via=tuple(to_cells("--via", v) for v in args.via),
+        radius=args.radius / scale,
+        max_curvature=None if args.max_curvature is None else args.max_curvature * scale,
+        metres=frame if args.units == "m" else None,
+        cell=cell,
+        vehicle=vehicle,
+        earth=None if needs_earth is None else _earth(args, frame, needs_earth),
+        outputs=outputs,
+    )
+
+
+def _integral_cell(flag: str, point: tuple[float, ...]) -> tuple[int, ...]:
+    """A point given in cells: integers (the cell's centre)."""
+    if not all(v.is_integer() for v in point):
+        raise ValueError(f"{flag}: cells are integers such as 3,4; got {_text(point)} (give metres with --units m)")
+    return tuple(int(v) for v in point)
+
+
+def _metric_cell(flag: str, point: tuple[float, ...], frame, shape: tuple[int, ...]) -> tuple[int, ...]:
+    """The cell whose square (cube) holds ``point`` metres of the map's frame; outside the map
+    is a ValueError naming the flag."""
+    import numpy as np
+
+    if len(point) != frame.ndim:
+        raise ValueError(f"{flag}: this map's frame has {frame.ndim} axes, got {len(point)} coordinates {_text(point)} m")
+    cell = tuple(int(v) for v in np.floor(frame.to_cells([point])[0] + 0.5))
+    if not all(0 <= c < n for c, n in zip(cell, shape)):
+        raise ValueError(f"{flag}: {_text(point)} m lies in cell {cell}, outside the map of {shape} cells")
+    return cell
+
+
+def _text(point: tuple[float, ...]) -> str:
+    return ",".join(f"{v:g}" for v in point)
+
+
+def _check_output(out: Path, ndim: int) -> None:
+    """An ``--out`` file that can be written: a known suffix, an existing folder, and for a
+    figure a 2D map and matplotlib."""
+    import importlib.util
+
+    if out.suffix not in OUTPUTS and out.suffix not in PATH_OUTPUTS:
+        accepted = ", ".join([*PATH_OUTPUTS, *OUTPUTS])
+        raise ValueError(f"--out: expected a file ending in {accepted}, got {out.name!r}")
+    if not out.parent.is_dir():
+        raise ValueError(f"--out: the folder {str(out.parent)!r} of {out.name} does not exist")
+    if out.suffix == ".png":
+        if ndim != 2:
+            raise ValueError(f"--out: a figure ({out.name}) is drawn for 2D maps; write a 3D path as .csv or .npy")
+        if importlib.util.find_spec("matplotlib") is None:
+            raise ModuleNotFoundError(f"--out {out.name}: a figure needs matplotlib; install it with pip install 'uavplan[plot]'")
+
+
+def _vehicle_of(limits: dict):
+    """The :class:`uavplan.flight.Vehicle` of ``--vehicle``'s pairs; unknown or missing names
+    and refused values are a ValueError naming ``--vehicle``."""
+    import dataclasses
+
+    from .flight import Vehicle
+
+    names = [f.name for f in dataclasses.fields(Vehicle)]
+    unknown = sorted(set(limits) - set(names))
+    if unknown:
+        raise ValueError(f"--vehicle: unknown limit(s) {', '.join(unknown)}; accepted: {', '.join(names)}")
+    required = [f.name for f in dataclasses.fields(Vehicle) if f.default is dataclasses.MISSING]
+    missing = [n for n in required if n not in limits]
+    if missing:
+        raise ValueError(f"--vehicle: missing {', '.join(missing)}; the limits {', '.join(required)} are required")
+    try:
+        return Vehicle(**limits)
+    except ValueError as e:
+        raise ValueError(f"--vehicle: {e}") from None
+
+
+def _with_layers(args: argparse.Namespace, grid, earth):
     """The grid to plan on: ``--geofence`` zones blocked (no-fly), and with ``--costs`` a
     :class:`uavplan.CostGrid` of those costs, ``inf`` where the map or a zone blocks."""
     import numpy as np
@@ -76,7 +242,7 @@ def _with_layers(args: argparse.Namespace, grid, frame):
     if args.geofence is not None:
         from .costs import geofence
 
-        blocked = blocked | np.isinf(geofence(blocked.shape, _earth(args, frame, "--geofence"), args.geofence))
+        blocked = blocked | np.isinf(geofence(blocked.shape, earth, args.geofence))
     if args.costs is None:
         return blocked
     if args.method not in ("shortest", "astar"):
@@ -104,68 +270,86 @@ def _earth(args: argparse.Namespace, frame, flag: str):
     return GeoFrame(lat, lon, alt, cell)
 
 
-def _run_method(args: argparse.Namespace, grid):
+def _run_method(args: argparse.Namespace, grid, q: _Query):
     """(result, mission waypoints, the path to fly) of ``--method``."""
     from . import methods
     from .search import astar, shortest_path
 
-    if args.via and args.method != "mission_3d":
-        raise ValueError("--via: only mission_3d visits waypoints")
-    radius = args.radius
+    curvature = {} if q.max_curvature is None else {"max_curvature": q.max_curvature}
     if args.method == "shortest":
-        r = shortest_path(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        r = shortest_path(grid, q.start, q.goal, corner_cutting=args.corner_cutting, radius=q.radius)
         return r, r.path, r.path
     if args.method == "astar":
-        r = astar(grid, args.start, args.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting, radius=radius)
+        r = astar(grid, q.start, q.goal, heuristic=args.heuristic, corner_cutting=args.corner_cutting, radius=q.radius)
         return r, r.path, r.path
     if args.method == "traditional_2d":
-        r = methods.traditional_2d(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        r = methods.traditional_2d(grid, q.start, q.goal, corner_cutting=args.corner_cutting, radius=q.radius)
         return r, r.raw, r.raw
     if args.method == "improved_2d":
-        r = methods.improved_2d(grid, args.start, args.goal, corner_cutting=args.corner_cutting, radius=radius)
+        r = methods.improved_2d(grid, q.start, q.goal, corner_cutting=args.corner_cutting, radius=q.radius, **curvature)
         return r, (r.pruned if r.pruned is not None else r.raw), r.path
     if args.method == "plan_3d":
-        r = methods.plan_3d(grid, args.start, args.goal, radius=radius)
+        r = methods.plan_3d(grid, q.start, q.goal, radius=q.radius, **curvature)
         return r, r.waypoints, r.path
-    r = methods.mission_3d(grid, [args.start, *args.via, args.goal], radius=radius)
+    r = methods.mission_3d(grid, [q.start, *q.via, q.goal], radius=q.radius, **curvature)
     return r, r.waypoints, r.path
 
 
-def _fly(args: argparse.Namespace, frame, waypoints, curve) -> int:
-    """The trajectory of ``--vehicle`` along the path and, with ``--out``, the mission file."""
-    from . import export
-    from .experiments.mission import QUADROTOR
-    from .flight import Vehicle, time_parametrize
+def _write_path(out: Path, grid, path, metres) -> None:
+    """The planned path as CSV (a header naming the columns and their unit) or .npy, in metres
+    of the map's frame with ``--units m`` (else cells), or its figure (:func:`uavplan.plot.plot_path`)."""
+    import numpy as np
 
-    cell = args.cell_size if args.cell_size is not None else (frame.resolution if frame is not None else None)
-    if cell is None:
-        raise ValueError("--cell-size: this map has no metric frame; give the cell size in metres")
-    vehicle = QUADROTOR if args.vehicle is None else Vehicle(**args.vehicle)
+    points = np.asarray(path, dtype=np.float64)
+    if out.suffix == ".png":
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .plot import plot_path
+
+        ax = plot_path(grid, points, title=out.stem)
+        ax.figure.savefig(out, dpi=150, bbox_inches="tight")
+        import matplotlib.pyplot as plt
+
+        plt.close(ax.figure)
+    else:
+        values = points if metres is None else metres.to_metres(points)
+        unit = "cell" if metres is None else "m"
+        if out.suffix == ".npy":
+            np.save(out, values)
+        else:
+            header = ",".join(f"{axis}_{unit}" for axis in "xyz"[: values.shape[1]])
+            np.savetxt(out, values, delimiter=",", header=header, comments="", fmt="%.10g")
+    print(f"written:    {out} ({PATH_OUTPUTS[out.suffix]}{'' if out.suffix == '.png' else ', ' + ('metres' if metres is not None else 'cells')})")
+
+
+def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve) -> int:
+    """The trajectory of the vehicle along the path and the ``--out`` mission files."""
+    from . import export
+    from .flight import time_parametrize
+
     vertical = frame.vertical_resolution if frame is not None and args.cell_size is None else None
-    trajectory = time_parametrize(curve, vehicle, cell_size=cell, vertical_cell=vertical)
+    trajectory = time_parametrize(curve, q.vehicle, cell_size=q.cell, vertical_cell=vertical)
     print(f"duration:   {trajectory.duration:.3f} s over {trajectory.length:.3f} m")
     print(f"feasible:   {'yes' if trajectory.feasible else 'no'}")
     for v in trajectory.violations[:10]:
         print(f"violation:  {v}")
     if len(trajectory.violations) > 10:
         print(f"violation:  ... {len(trajectory.violations) - 10} more")
-    if args.out is None:
-        return 0 if trajectory.feasible else 3
-    kind = args.out.suffix
-    if kind not in OUTPUTS:
-        raise ValueError(f"--out: expected a file ending in {', '.join(OUTPUTS)}, got {args.out.name!r}")
-    earth = _earth(args, frame, "--out")
     altitude = {"altitude": args.altitude} if waypoints.shape[1] == 2 else {}
-    if kind == ".waypoints":
-        export.write_waypoints(waypoints, earth, args.out, takeoff_altitude=args.altitude, end="land", **altitude)
-    elif kind == ".plan":
-        export.write_qgc_plan(
-            waypoints, earth, args.out, cruise_speed=vehicle.max_speed, takeoff_altitude=args.altitude, end="land",
-            geofence=args.geofence, **altitude,
-        )
-    else:
-        export.write_geojson(trajectory, earth, args.out, altitude=args.altitude if waypoints.shape[1] == 2 else 0.0)
-    print(f"written:    {args.out} ({OUTPUTS[kind]})")
+    # Legs shorter than the acceptance radius merge only where the merged leg keeps the radius.
+    legs = {"acceptance_radius": args.acceptance_radius, "grid": grid, "radius": q.radius}
+    for out in (o for o in q.outputs if o.suffix in OUTPUTS):
+        if out.suffix == ".waypoints":
+            export.write_waypoints(waypoints, q.earth, out, takeoff_altitude=args.altitude, end="land", **legs, **altitude)
+        elif out.suffix == ".plan":
+            export.write_qgc_plan(
+                waypoints, q.earth, out, vehicle=q.vehicle, takeoff_altitude=args.altitude, end="land",
+                geofence=args.geofence, **legs, **altitude,
+            )
+        else:
+            export.write_geojson(trajectory, q.earth, out, altitude=args.altitude if waypoints.shape[1] == 2 else 0.0)
+        print(f"written:    {out} ({OUTPUTS[out.suffix]})")
     return 0 if trajectory.feasible else 3
 
 
@@ -332,9 +516,17 @@ def _parser() -> argparse.ArgumentParser:
         help="plan one path on a map (MovingAI, .npy, ROS .yaml, OctoMap .bt/.ot); optionally fly it and write a mission file",
     )
     plan.add_argument("map", help="a MovingAI .map/.3dmap, a .npy array (nonzero = blocked), a ROS map_server .yaml or an OctoMap .bt/.ot")
-    plan.add_argument("--start", type=_cell, required=True, help="start cell, x,y or x,y,z")
-    plan.add_argument("--goal", type=_cell, required=True, help="goal cell, x,y or x,y,z")
-    plan.add_argument("--via", type=_cell, action="append", default=[], help="a waypoint between them (mission_3d; repeat)")
+    plan.add_argument("--start", type=_point, required=True, help="start, x,y or x,y,z: a cell, or metres with --units m")
+    plan.add_argument("--goal", type=_point, required=True, help="goal, x,y or x,y,z: a cell, or metres with --units m")
+    plan.add_argument("--via", type=_point, action="append", default=[], help="a waypoint between them (mission_3d; repeat)")
+    plan.add_argument(
+        "--units",
+        default="cells",
+        choices=("cells", "m"),
+        help="what --start, --goal, --via, --radius and --max-curvature are in, and the unit of a written .csv/.npy "
+        "path: cells (default), or m, metres of the map's own frame (ROS .yaml, OctoMap); a point in metres plans "
+        "from the cell whose square holds it",
+    )
     plan.add_argument(
         "--method",
         default="shortest",
@@ -342,7 +534,23 @@ def _parser() -> argparse.ArgumentParser:
         help="shortest (default: uavplan.shortest_path, jump-point search in 2D), astar, the paper's methods 1 "
         "(traditional_2d, improved_2d) and 3 (plan_3d, mission_3d)",
     )
-    plan.add_argument("--radius", type=float, default=0.0, help="UAV radius in cells: every returned path keeps it")
+    plan.add_argument("--radius", type=float, default=0.0, help="UAV radius (cells, or metres with --units m): every returned path keeps it")
+    plan.add_argument(
+        "--threshold",
+        type=float,
+        default=None,
+        help="values >= this are blocked: a .npy of probabilities or costs, or a ROS map's 0..100 (default: nonzero "
+        "blocked; a ROS map's own occupied_thresh)",
+    )
+    plan.add_argument(
+        "--unknown-as-free", action="store_true", help="plan through unknown cells (ROS -1, OctoMap unknown, .npy negative or NaN)"
+    )
+    plan.add_argument(
+        "--max-curvature",
+        type=float,
+        default=None,
+        help="smooth within this curvature bound (1/cells, or 1/m with --units m; improved_2d, plan_3d, mission_3d)",
+    )
     plan.add_argument(
         "--costs",
         type=Path,
@@ -377,7 +585,20 @@ def _parser() -> argparse.ArgumentParser:
     plan.add_argument("--cell-size", type=float, default=None, help="metres per cell (default: the map's own resolution)")
     plan.add_argument("--origin", type=_floats(3), default=None, help="LAT,LON,ALT of the map frame's origin (cell 0,0 without a frame)")
     plan.add_argument("--altitude", type=float, default=10.0, help="metres above home for a 2D path and the takeoff (default 10)")
-    plan.add_argument("--out", type=Path, default=None, help="write the mission: .plan (QGroundControl), .waypoints (QGC WPL 110) or .geojson")
+    plan.add_argument(
+        "--out",
+        type=Path,
+        action="append",
+        default=[],
+        help="write (repeat for several): the path as .csv (a header names the columns and unit) or .npy, in --units; "
+        "its figure as .png; the mission as .plan (QGroundControl), .waypoints (QGC WPL 110) or .geojson",
+    )
+    plan.add_argument(
+        "--acceptance-radius",
+        type=float,
+        default=2.0,
+        help="metres at which a mission's waypoint counts as reached (param 2, default 2); legs shorter than it are merged",
+    )
     plan.set_defaults(run=_plan)
 
     rep = sub.add_parser("reproduce", help="reproduce the paper's tables as markdown, CSV and PNG figures")

@@ -7,7 +7,11 @@ The mission's waypoints are the path's corners (:func:`mission_waypoints` drops 
 lie on the straight line between their neighbours, so a raw grid path gives its turns; pass the
 pruned or smoothed path for a short mission), with points added along any leg longer than
 ``max_spacing`` metres; more than ``max_count`` waypoints is a ValueError (flight controllers
-bound mission sizes). Altitudes are relative to home (``MAV_FRAME_GLOBAL_RELATIVE_ALT``): home
+bound mission sizes). With an ``acceptance_radius`` (the distance at which the autopilot counts
+a waypoint reached), legs shorter than it are merged: a corner closer than the radius to the
+last waypoint kept is dropped (the end is always kept, and a corner too close to the end is
+dropped instead of it where that keeps the bound), so the straight legs flown stay within
+``acceptance_radius`` of the planned path (docs/interpretation.md, "Mission files"). Altitudes are relative to home (``MAV_FRAME_GLOBAL_RELATIVE_ALT``): home
 is below the path's first point at the frame origin's altitude (the map's ground, the altitude
 of its ``origin_cell``); a 2D path flies at ``altitude`` metres above it, a 3D path at each
 point's height above it.
@@ -102,12 +106,19 @@ class MissionItem:
 
 
 def mission_waypoints(
-    path: Any, frame: GeoFrame, *, max_spacing: Optional[float] = None, max_count: Optional[int] = None
+    path: Any,
+    frame: GeoFrame,
+    *,
+    max_spacing: Optional[float] = None,
+    max_count: Optional[int] = None,
+    acceptance_radius: float = 0.0,
+    grid: Any = None,
+    radius: float = 0.0,
 ) -> np.ndarray:
     """The waypoints a mission flies for ``path``: its first and last points and every corner.
 
-    Collinear interior points are dropped, and extra points are added evenly along any leg
-    longer than ``max_spacing`` metres.
+    Collinear interior points are dropped, legs shorter than ``acceptance_radius`` metres are
+    merged, and extra points are added evenly along any leg longer than ``max_spacing`` metres.
 
     Parameters
     ----------
@@ -119,6 +130,22 @@ def mission_waypoints(
         The longest leg in metres.
     max_count : int, optional
         The most waypoints allowed (flight controllers bound mission sizes).
+    acceptance_radius : float, default 0.0
+        Metres. Walking the corners from the start, a corner closer (in metres, 3D) than this
+        to the last waypoint kept is dropped; the last point is always kept, and when it is
+        closer than this to the last corner kept, that corner is dropped too unless a corner
+        of the path the new last leg replaces lies ``acceptance_radius`` or more from that
+        leg's line (then the short last leg stays). So every leg but the last is at least
+        ``acceptance_radius`` long, and every point of the legs flown is closer than
+        ``acceptance_radius`` to the path (the deviation an autopilot that turns at that
+        radius makes anyway). Two points closer than the radius stay a mission of two.
+    grid : OccupancyGrid or array_like, optional
+        The grid the path was planned on: a corner is then dropped only where the leg that
+        replaces it keeps ``radius`` from the blocked squares (:func:`uavplan.clearance`; at
+        radius 0 it must pass :func:`uavplan.line_of_sight` without corner cutting), so merging
+        never flies into an obstacle or a no-fly zone the path went around.
+    radius : float, default 0.0
+        With ``grid``: the clearance (cells) every merged leg keeps, the radius planned with.
 
     Returns
     -------
@@ -129,7 +156,9 @@ def mission_waypoints(
     ------
     ValueError
         If the mission needs more than ``max_count`` waypoints (the message says how many),
-        or the path is not (N, 2) / (N, 3).
+        ``acceptance_radius`` is negative or not finite, ``max_spacing`` is below
+        ``acceptance_radius`` (its added points would be merged again), or the path is not
+        (N, 2) / (N, 3).
 
     Examples
     --------
@@ -143,6 +172,8 @@ def mission_waypoints(
     [[0.0, 0.0], [10.0, 0.0], [10.0, 8.0]]
     >>> len(export.mission_waypoints(path, earth, max_spacing=5.0))    # legs of 20 m and 16 m
     9
+    >>> export.mission_waypoints([[0, 0], [1, 0], [1, 1], [9, 1]], earth, acceptance_radius=3.0).tolist()
+    [[0.0, 0.0], [9.0, 1.0]]
     """
     pts, frame = _path(path), _frame(frame)
     keep = [0]
@@ -152,12 +183,17 @@ def mission_waypoints(
             keep.append(i)
     if len(pts) > 1:
         keep.append(len(pts) - 1)
-    corners = pts[keep]
+    corners = _merged(pts[keep], frame, acceptance_radius, _leg_test(grid, radius))
     most = None if max_count is None else integer("max_count", max_count, 1)
     pieces = [1] * (len(corners) - 1)
     count = len(corners)
     if max_spacing is not None:
         spacing = positive("max_spacing", max_spacing)
+        if spacing < acceptance_radius:
+            raise ValueError(
+                f"max_spacing: {max_spacing!r} m is below acceptance_radius={acceptance_radius!r} m, so the points it adds "
+                "would be reached before they are flown to; accepted: max_spacing >= acceptance_radius"
+            )
         enu = _placed(frame.to_enu, corners)
         # Counted before any waypoint is made: a tiny spacing must not loop for ever.
         exact = [max(1, math.ceil(float(m) / spacing - 1e-9)) for m in np.linalg.norm(np.diff(enu, axis=0), axis=1)]
@@ -189,6 +225,8 @@ def mission_items(
     acceptance_radius: float = 0.0,
     max_spacing: Optional[float] = None,
     max_count: Optional[int] = None,
+    grid: Any = None,
+    radius: float = 0.0,
 ) -> tuple[MissionItem, list[MissionItem]]:
     """The home position and the MAVLink mission items for ``path``.
 
@@ -211,11 +249,12 @@ def mission_items(
     end : {None, "land", "rtl"}
         ``NAV_LAND`` at the last waypoint, or ``NAV_RETURN_TO_LAUNCH``.
     acceptance_radius : float, default 0.0
-        Each waypoint's param 2, metres.
+        Each waypoint's param 2, metres (0: the autopilot's own); legs shorter than it are
+        merged (:func:`mission_waypoints`).
     max_spacing : float, optional
         As for :func:`mission_waypoints`.
-    max_count : int, optional
-        As for :func:`mission_waypoints`.
+    max_count, grid, radius : optional
+        As for :func:`mission_waypoints` (``grid`` and ``radius``: merged legs stay clear).
 
     Returns
     -------
@@ -245,7 +284,10 @@ def mission_items(
     >>> [i.command for i in items], home.alt, items[1].alt
     ([22, 16, 16, 21], 488.0, 10.0)
     """
-    waypoints = mission_waypoints(path, frame, max_spacing=max_spacing, max_count=max_count)
+    accept = _acceptance(acceptance_radius)
+    waypoints = mission_waypoints(
+        path, frame, max_spacing=max_spacing, max_count=max_count, acceptance_radius=accept, grid=grid, radius=radius
+    )
     if len(waypoints) < 2:
         raise ValueError("path: a mission needs at least two distinct points")
     geo = _placed(frame.to_geodetic, waypoints)
@@ -263,12 +305,9 @@ def mission_items(
         items.append(
             MissionItem(MAV_CMD_NAV_TAKEOFF, MAV_FRAME_GLOBAL_RELATIVE_ALT, home.lat, home.lon, positive("takeoff_altitude", takeoff_altitude))
         )
-    radius = real("acceptance_radius", acceptance_radius)
-    if not (math.isfinite(radius) and radius >= 0):
-        raise ValueError(f"acceptance_radius: expected a finite number >= 0 (metres), got {acceptance_radius!r}")
     for (lat, lon, _), alt in zip(geo[1:], relative[1:]):
         items.append(
-            MissionItem(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL_RELATIVE_ALT, float(lat), float(lon), float(alt), (0.0, radius, 0.0, 0.0))
+            MissionItem(MAV_CMD_NAV_WAYPOINT, MAV_FRAME_GLOBAL_RELATIVE_ALT, float(lat), float(lon), float(alt), (0.0, accept, 0.0, 0.0))
         )
     if end == "land":
         last = items[-1]
@@ -299,7 +338,7 @@ def write_waypoints(path: Any, frame: GeoFrame, file: PathLike, **options: Any) 
         Where to write.
     **options
         As for :func:`mission_items`: ``altitude``, ``takeoff_altitude``, ``end``,
-        ``acceptance_radius``, ``max_spacing``, ``max_count``.
+        ``acceptance_radius``, ``max_spacing``, ``max_count``, ``grid``, ``radius``.
 
     Returns
     -------
@@ -343,6 +382,7 @@ def write_qgc_plan(
     *,
     cruise_speed: Optional[float] = None,
     hover_speed: Optional[float] = None,
+    vehicle: Any = None,
     firmware_type: int = MAV_AUTOPILOT_PX4,
     vehicle_type: int = MAV_TYPE_QUADROTOR,
     geofence: Any = None,
@@ -369,7 +409,10 @@ def write_qgc_plan(
     file : str or os.PathLike
         Where to write.
     cruise_speed, hover_speed : float, optional
-        m/s (default 15 and 5, as QGroundControl's).
+        m/s; default the ``vehicle``'s ``max_speed`` (both), else 15 and 5 (QGroundControl's).
+    vehicle : uavplan.flight.Vehicle, optional
+        The vehicle that flies it: its ``max_speed`` is the default of both speeds and bounds
+        them (a quadrotor limited to 3 m/s never gets QGroundControl's 5 m/s hover speed).
     firmware_type : int, default 12
         MAV_AUTOPILOT (default PX4).
     vehicle_type : int, default 2
@@ -379,7 +422,7 @@ def write_qgc_plan(
         polygons; needs shapely (the ``geofence`` extra).
     **options
         As for :func:`mission_items`: ``altitude``, ``takeoff_altitude``, ``end``,
-        ``acceptance_radius``, ``max_spacing``, ``max_count``.
+        ``acceptance_radius``, ``max_spacing``, ``max_count``, ``grid``, ``radius``.
 
     Returns
     -------
@@ -389,7 +432,8 @@ def write_qgc_plan(
     Raises
     ------
     ValueError, ImportError
-        As for :func:`mission_items`; also a ValueError for a speed that is not > 0, for zones
+        As for :func:`mission_items`; also a ValueError for a speed that is not > 0 or above
+        the ``vehicle``'s ``max_speed``, for zones
         that are not GeoJSON polygons, and for a zone with a hole (an exclusion polygon has
         none: the hole would be fenced off although the planner may fly through it).
     OSError
@@ -412,6 +456,7 @@ def write_qgc_plan(
     >>> fenced["geoFence"]["polygons"]
     [{'inclusion': False, 'polygon': [[47.3979, 8.5457], [47.3979, 8.5458], [47.398, 8.5458]], 'version': 1}]
     """
+    cruise, hover = _speeds(cruise_speed, hover_speed, vehicle)
     fence = [] if geofence is None else _fence_polygons(geofence)
     home, items = mission_items(path, frame, **options)
     simple = []
@@ -437,8 +482,8 @@ def write_qgc_plan(
             "version": 2,
             "firmwareType": integer("firmware_type", firmware_type, 0),
             "vehicleType": integer("vehicle_type", vehicle_type, 0),
-            "cruiseSpeed": 15.0 if cruise_speed is None else positive("cruise_speed", cruise_speed),
-            "hoverSpeed": 5.0 if hover_speed is None else positive("hover_speed", hover_speed),
+            "cruiseSpeed": cruise,
+            "hoverSpeed": hover,
             "globalPlanAltitudeMode": 1,
             "plannedHomePosition": [home.lat, home.lon, home.alt],
             "items": simple,
@@ -449,6 +494,23 @@ def write_qgc_plan(
     _finite_output("geofence", [v for polygon in fence for vertex in polygon["polygon"] for v in vertex])
     Path(file).write_text(json.dumps(doc, indent=2, allow_nan=False))
     return doc
+
+
+def _speeds(cruise_speed: Any, hover_speed: Any, vehicle: Any) -> tuple[float, float]:
+    """The plan's (cruiseSpeed, hoverSpeed): as given, else the vehicle's ``max_speed``, else
+    QGroundControl's 15 and 5 m/s; none above the vehicle's ``max_speed``."""
+    from .flight import Vehicle
+
+    if vehicle is not None and not isinstance(vehicle, Vehicle):
+        raise TypeError(f"vehicle: expected a uavplan.flight.Vehicle or None, got {type(vehicle).__name__}")
+    fastest = None if vehicle is None else vehicle.max_speed
+    out = []
+    for name, given, default in (("cruise_speed", cruise_speed, 15.0), ("hover_speed", hover_speed, 5.0)):
+        speed = (default if fastest is None else fastest) if given is None else positive(name, given)
+        if fastest is not None and speed > fastest:
+            raise ValueError(f"{name}: {speed!r} m/s is above the vehicle's max_speed {fastest!r} m/s; accepted: 0 < {name} <= max_speed")
+        out.append(speed)
+    return out[0], out[1]
 
 
 def _fence_polygons(zones: Any) -> list[dict]:
@@ -718,6 +780,63 @@ def _finite_output(what: str, values: list[float]) -> None:
     bad = [v for v in values if not math.isfinite(v)]
     if bad:
         raise ValueError(f"{what}: gives the non-finite value {bad[0]!r} to write; every number a file gets must be finite")
+
+
+def _acceptance(radius: Any) -> float:
+    """``acceptance_radius`` coerced: a finite number >= 0, metres."""
+    r = real("acceptance_radius", radius)
+    if not (math.isfinite(r) and r >= 0):
+        raise ValueError(f"acceptance_radius: expected a finite number >= 0 (metres), got {radius!r}")
+    return r
+
+
+def _merged(corners: np.ndarray, frame: GeoFrame, acceptance_radius: Any, free: Any) -> np.ndarray:
+    """``corners`` without those closer than ``acceptance_radius`` metres to the last one kept
+    where the leg replacing them is ``free`` (:func:`mission_waypoints`' rule; the last corner
+    always stays)."""
+    radius = _acceptance(acceptance_radius)
+    if radius == 0.0 or len(corners) < 3:
+        return corners
+    enu = _placed(frame.to_enu, corners)
+    last = len(corners) - 1
+    keep = [0]
+    for i in range(1, last):
+        a = keep[-1]
+        # Dropping i joins a to i + 1 (or to a later corner, checked when i + 1 is dropped too).
+        if np.linalg.norm(enu[i] - enu[a]) >= radius or not free(corners[a], corners[i + 1]):
+            keep.append(i)
+    if len(keep) > 1 and np.linalg.norm(enu[last] - enu[keep[-1]]) < radius:
+        a = keep[-2]
+        if _line_distance(enu[a + 1 : last], enu[a], enu[last]) < radius and free(corners[a], corners[last]):
+            keep.pop()
+    return corners[[*keep, last]]
+
+
+def _leg_test(grid: Any, radius: Any) -> Any:
+    """``free(a, b)``: whether the leg from cell point ``a`` to ``b`` keeps ``radius`` on
+    ``grid`` (always true without a grid)."""
+    r = real("radius", radius)
+    if not (math.isfinite(r) and r >= 0):
+        raise ValueError(f"radius: expected a finite number >= 0 (cells), got {radius!r}")
+    if grid is None:
+        return lambda a, b: True
+    from ._args import occupancy
+    from ._core import CostGrid
+    from .search import clearance, line_of_sight
+
+    walls = occupancy(grid.occupancy if isinstance(grid, CostGrid) else grid, None, "mission_waypoints")
+    if r == 0.0:
+        return lambda a, b: line_of_sight(walls, a, b)
+    return lambda a, b: clearance(walls, [a, b]) >= r
+
+
+def _line_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """The largest distance of ``points`` from the line through ``a`` and ``b`` (a != b). A
+    leg from ``a`` to ``b`` that replaces a path through ``points`` stays that close to it:
+    the path crosses the plane normal to the leg at any point of the leg."""
+    u = (b - a) / np.linalg.norm(b - a)
+    d = points - a
+    return float(np.linalg.norm(d - np.outer(d @ u, u), axis=1).max())
 
 
 def _collinear(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> bool:

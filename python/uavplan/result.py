@@ -52,7 +52,12 @@ class Result:
     turning_angle_deg : float
         Its total turning angle in degrees (the paper's metric); NaN when nothing was found.
     elapsed_s : float
-        The planner's own time, in seconds.
+        The planner's own time, in seconds; for the grid searches it counts the radius
+        inflation too (:attr:`PlanResult.elapsed_s`).
+
+    Truth is :attr:`found`: ``if result:`` takes the found branch only when a path was found
+    (``"no_path"`` and ``"budget_exhausted"`` results are falsy), so ``bool(result) ==
+    result.found`` (docs/interpretation.md, "Results").
 
     Raises
     ------
@@ -68,6 +73,11 @@ class Result:
     (True, True, 3.0)
     >>> r.min_clearance       # the path runs along the border
     0.5
+    >>> walled = np.zeros((4, 4))
+    >>> walled[2, :] = 1
+    >>> blocked = uavplan.astar(walled, (0, 0), (3, 0))
+    >>> bool(r), bool(blocked), blocked.status
+    (True, False, 'no_path')
     """
 
     status: Status
@@ -84,6 +94,10 @@ class Result:
     def found(self) -> bool:
         """Whether a path from start to goal was found (``status == "found"``)."""
         return self.status == "found"
+
+    def __bool__(self) -> bool:
+        """Truth is :attr:`found` (a ``no_path`` or ``budget_exhausted`` result is falsy)."""
+        return self.found
 
     @cached_property
     def min_clearance(self) -> float:
@@ -134,7 +148,10 @@ class PlanResult(Result):
     turning_angle_deg : float
         The paper's total turning angle of ``path`` in degrees (NaN when nothing was found).
     elapsed_s : float
-        The search's time in seconds, measured inside Rust.
+        The search's time in seconds, measured inside Rust, the radius inflation included (with
+        a ``radius``, the exact inflation is built first: its time is part of the query's); for
+        the ``*_many`` functions, which inflate once for all queries, every query's time
+        includes that shared inflation.
     cost : float
         The sum of step costs (1, sqrt 2, sqrt 3; on a :class:`~uavplan.CostGrid` its model's
         step costs); for Theta* and Anya the Euclidean length; ``inf`` when nothing was found.

@@ -12,7 +12,8 @@
 //! move's cells is excluded, since they are free in I_r (r > 0). The outside's distance is
 //! concave along each axis, so it is also smallest at a corner.
 //!
-//! The inflation is computed once per call, O(N r) (nothing is cached on the grid yet).
+//! The inflation is computed once per call, O(N r) (nothing is cached on the grid yet); its time
+//! is counted in every outcome's `elapsed_s` (docs/interpretation.md, "Results").
 use super::astar::{astar_with, MoveCosts, SearchOptions, SearchOutcome};
 use super::workspace::{Workspace, WorkspacePool};
 use crate::error::Result;
@@ -21,12 +22,14 @@ use crate::grid::OccupancyGrid;
 use crate::interrupt::Interrupt;
 use crate::invalid;
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// A grid prepared for planning with `radius`: the exact inflation when radius > 0.
 pub struct RadiusGrid<'g> {
     grid: &'g OccupancyGrid,
     inflated: Option<OccupancyGrid>,
     radius: f64,
+    inflation_s: f64,
 }
 
 /// Validates `radius` (finite, >= 0) and the corner rule (radius > 0 needs no corner cutting,
@@ -86,6 +89,7 @@ impl<'g> RadiusGrid<'g> {
         stop: &Interrupt,
     ) -> Result<Self> {
         check_radius(radius, corner_cutting)?;
+        let clock = Instant::now();
         let inflated = (radius > 0.0)
             .then(|| inflate_to_squares(grid, radius, stop))
             .transpose()?;
@@ -93,7 +97,14 @@ impl<'g> RadiusGrid<'g> {
             grid,
             inflated,
             radius,
+            inflation_s: clock.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The time the inflation took, seconds (0 without a radius): every search on this grid
+    /// counts it in its `elapsed_s`, so a query's time is what answering it took.
+    pub fn inflation_s(&self) -> f64 {
+        self.inflation_s
     }
 
     /// The grid the search runs on.
@@ -143,7 +154,9 @@ impl<'g> RadiusGrid<'g> {
         stop: &Interrupt,
     ) -> Result<SearchOutcome> {
         self.check_ends(start, goals, stop)?;
-        astar_with(self.planning(), costs, start, goals, options, ws, stop)
+        let mut out = astar_with(self.planning(), costs, start, goals, options, ws, stop)?;
+        out.elapsed_s += self.inflation_s;
+        Ok(out)
     }
 
     /// Checks a query's start and goals (`check`), after polling `stop`.

@@ -217,7 +217,9 @@ impl RadiusGrid<'_> {
         stop: &Interrupt,
     ) -> Result<ShortestPath> {
         self.check_ends(start, goals, stop)?;
-        shortest_path_with(self.planning(), costs, start, goals, options, ws, stop)
+        let mut out = shortest_path_with(self.planning(), costs, start, goals, options, ws, stop)?;
+        out.outcome.elapsed_s += self.inflation_s();
+        Ok(out)
     }
 
     /// Many queries in parallel on all cores; each result is that query's own `Result`, all of

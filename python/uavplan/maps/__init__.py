@@ -7,7 +7,7 @@ from . import bag, blocks, elevation, movingai, octomap, ros, terrain
 from .bag import read_bag_map
 from .blocks import PAPER_KINDS, PAPER_SIZES, paper_2d, random_2d
 from .elevation import Dem, TerrainMap, load_dem, terrain_from_heights
-from .movingai import Scenario, load_movingai, load_movingai_scenarios, movingai_dir
+from .movingai import Scenario, load_movingai, load_movingai_scenarios, movingai_dir, movingai_dir_searched
 from .octomap import OctoMap, load_octomap
 from .ros import RosMap, load_ros_map, occupancy_costs
 from .terrain import paper_3d, paper_3d_queries, paper_3d_surface
@@ -30,6 +30,7 @@ __all__ = [
     "load_ros_map",
     "movingai",
     "movingai_dir",
+    "movingai_dir_searched",
     "occupancy_costs",
     "octomap",
     "paper_2d",

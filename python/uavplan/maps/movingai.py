@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir"]
+__all__ = ["Scenario", "load_movingai", "load_movingai_scenarios", "movingai_dir", "movingai_dir_searched"]
 
 # Terrain characters of the .map format; '@', 'O' (out of bounds), 'T' (trees) and 'W' (water,
 # not enterable from ordinary terrain) are blocked, '.', 'G' and 'S' (swamp) are free.
@@ -81,8 +81,10 @@ def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
     ------
     ValueError
         If the file is not a MovingAI map (the message names the file and line).
+    FileNotFoundError
+        If ``path`` is not a file (the message names the argument and the file).
     OSError
-        If the file cannot be read (``FileNotFoundError`` when it is missing).
+        If the file cannot be read.
 
     Notes
     -----
@@ -97,6 +99,11 @@ def load_movingai(path: str | os.PathLike[str]) -> np.ndarray:
     ((32, 32), dtype('bool'), 205)
     """
     path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(
+            f"path: no MovingAI map {str(path)!r} ({'a directory' if path.is_dir() else 'no such file'}); "
+            "expected a .map or .3dmap file"
+        )
     data = path.read_bytes()
     head = data.partition(b"\n")[0]
     kind = head.split()[:1]
@@ -192,12 +199,49 @@ def movingai_dir() -> Path | None:
     env = os.environ.get("UAVPLAN_MOVINGAI_DIR")
     if env:
         return Path(env)
-    for origin in (Path.cwd(), Path(__file__).resolve().parent):
+    for origin in _search_from():
         for parent in (origin, *origin.parents):
             candidate = parent / "shared" / "maps" / "movingai"
             if candidate.is_dir():
                 return candidate
     return None
+
+
+def _search_from() -> tuple[Path, Path]:
+    """Where :func:`movingai_dir` starts walking up: the working directory, then this package."""
+    return Path.cwd(), Path(__file__).resolve().parent
+
+
+def movingai_dir_searched() -> str:
+    """Where :func:`movingai_dir` looked and how to point it at the maps, as a sentence.
+
+    For messages that say the maps were not found (the tests' skip reason, the reports').
+
+    Returns
+    -------
+    str
+        ``$UAVPLAN_MOVINGAI_DIR``'s value (or that it is unset) and the two folders whose
+        parents were searched for ``shared/maps/movingai``, with the variable to set.
+
+    Examples
+    --------
+    >>> import os
+    >>> from unittest import mock
+    >>> from uavplan.maps.movingai import movingai_dir_searched
+    >>> with mock.patch.dict(os.environ, {"UAVPLAN_MOVINGAI_DIR": "/data/movingai"}):
+    ...     print(movingai_dir_searched())
+    looked at $UAVPLAN_MOVINGAI_DIR=/data/movingai; set UAVPLAN_MOVINGAI_DIR to the folder holding 2d/ and 3d/
+    """
+    env = os.environ.get("UAVPLAN_MOVINGAI_DIR")
+    if env:
+        where = f"$UAVPLAN_MOVINGAI_DIR={env}"
+    else:
+        cwd, package = _search_from()
+        where = (
+            f"shared/maps/movingai in {cwd} and every parent, then in {package} and every parent "
+            "($UAVPLAN_MOVINGAI_DIR is unset)"
+        )
+    return f"looked at {where}; set UAVPLAN_MOVINGAI_DIR to the folder holding 2d/ and 3d/"
 
 
 def _load_grid(path: Path, lines: list[bytes]) -> np.ndarray:

@@ -18,6 +18,7 @@ values are mapped back to the smallest nav2 cost with that translation and read 
 """
 from __future__ import annotations
 
+import importlib
 import math
 import os
 from dataclasses import dataclass, field
@@ -31,6 +32,8 @@ from ..geo import MapFrame
 __all__ = ["RosMap", "load_ros_map", "occupancy_costs"]
 
 MODES = ("trinary", "scale", "raw")
+# Image suffixes map_server reads: a path with one of these given as the YAML is named in the error.
+_IMAGES = (".pgm", ".png", ".bmp", ".jpg", ".jpeg", ".tif", ".tiff", ".gif")
 _REQUIRED = ("image", "resolution", "origin", "occupied_thresh", "free_thresh", "negate")
 
 
@@ -151,8 +154,11 @@ def load_ros_map(
     ------
     FileNotFoundError
         If the YAML or its image does not exist.
+    ImportError
+        If PyYAML or Pillow is missing (the message says ``pip install 'uavplan[ros]'``).
     ValueError
-        If the YAML is not a ``map_server`` mapping: missing keys, a bad ``mode``, ``origin``,
+        If ``yaml_path`` is not a YAML text file (an image such as ``depot.pgm`` given instead
+        of its YAML is named as such), or the YAML is not a ``map_server`` mapping: missing keys, a bad ``mode``, ``origin``,
         ``negate`` or thresholds (the message names the file and the key).
 
     Notes
@@ -177,15 +183,18 @@ def load_ros_map(
     >>> bool((np.isinf(costed.costs) == costed.grid).all())     # a trinary map: free or blocked
     True
     """
-    import yaml  # the ros extra
-
+    yaml = _ros_extra("yaml", "PyYAML")
     path = Path(yaml_path)
     if not path.is_file():
         raise FileNotFoundError(f"yaml_path: no such file {str(path)!r}")
     try:
-        doc = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as e:
-        raise ValueError(f"{path}: not a YAML file ({e})") from None
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError) as e:
+        image = " (an image: give the YAML that names it as its image)" if path.suffix.lower() in _IMAGES else ""
+        raise ValueError(
+            f"yaml_path: {str(path)!r} is not a map_server YAML text file{image}; expected the .yaml "
+            f"whose image, resolution and origin describe the map ({type(e).__name__}: {e})"
+        ) from None
     if not isinstance(doc, dict):
         raise ValueError(f"{path}: expected a mapping of map_server keys, got {type(doc).__name__}")
     missing = [k for k in _REQUIRED if k not in doc]
@@ -222,6 +231,14 @@ def load_ros_map(
     return RosMap(grid=_frozen(grid), occupancy=_frozen(occupancy), frame=frame, mode=mode, image=image, costs=costs)
 
 
+def _ros_extra(module: str, package: str) -> Any:
+    """``module`` of the ``ros`` extra (PyYAML, Pillow), or an ImportError saying how to install it."""
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError:
+        raise ImportError(f"uavplan.maps.load_ros_map needs {package}: pip install 'uavplan[ros]'") from None
+
+
 def _number(path: Path, key: str, value: Any) -> float:
     """A numeric key's value. PyYAML reads YAML 1.1, where a float needs a dot (``5e-2`` is a
     string); nav2 reads the same scalar as a number (yaml-cpp's ``as<double>``), so a string
@@ -238,15 +255,14 @@ def _number(path: Path, key: str, value: Any) -> float:
 
 def _occupancy(image: Path, mode: str, negate: bool, occupied: float, free: float) -> np.ndarray:
     """The ROS values (int8, image rows and columns) of every pixel, as nav2's map_io computes them."""
-    from PIL import Image, UnidentifiedImageError  # the ros extra
-
+    Image = _ros_extra("PIL.Image", "Pillow")
     try:
         with Image.open(image) as img:
             img.load()
             bands = img.getbands()
             pixels = np.asarray(img)
             mode_name = img.mode
-    except UnidentifiedImageError:
+    except Image.UnidentifiedImageError:
         raise ValueError(f"image: {str(image)!r} is not an image Pillow can read") from None
     top = 65535.0 if mode_name.startswith("I;16") or pixels.dtype == np.uint16 else 255.0
     pixels = pixels.astype(np.float64).reshape(pixels.shape[0], pixels.shape[1], -1)
