@@ -94,7 +94,7 @@ def _plan(args: argparse.Namespace) -> int:
     if result.found:
         if hasattr(result, "cost"):
             print(f"cost:       {result.cost:.6f}")
-        print(f"length:     {result.length:.6f}" + metres(result.length))
+        print(f"length:     {result.length:.6f} cells" + metres(result.length))
         print(f"turning:    {result.turning_angle_deg:.1f} deg")
         print(f"clearance:  {result.min_clearance:.4f} cells" + metres(result.min_clearance))
     elif getattr(result, "message", ""):

@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core
+from . import _args, _core
 from ._args import cell, cells, choice, flag, integer, occupancy, point, points, real
 from .result import PlanResult
 
@@ -19,6 +19,7 @@ __all__ = [
     "clearance",
     "cost_to_go",
     "line_of_sight",
+    "nearest_free",
     "shortest_path",
     "shortest_path_many",
     "theta_star",
@@ -465,11 +466,21 @@ def _why(raw: tuple, grid: Any, start: Any, goal: Any, radius: float, options: d
         return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}"
     free = _core.search(grid, start, goal, **{**options, "max_expansions": None})
     if free[0] == "found":
+        where, clear = _narrowest(_walls(grid), free[1])
         return (
             f"radius={radius} blocked it: the goal {tuple(goal)} is reachable at radius 0 (cost {free[2]:.6g}), "
-            f"but every way passes closer than {radius} to an obstacle or the grid's border"
+            f"but every way passes closer than {radius} cells to an obstacle or the grid's border; the shortest way "
+            f"at radius 0 is narrowest at cell {where}, clearance {clear:.4g} cells (radius and clearance are in cells)"
         )
     return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}, even at radius 0"
+
+
+def _narrowest(grid: Any, path: np.ndarray) -> tuple[tuple[int, ...], float]:
+    """The cell of a grid path with the least clearance and that clearance (cells): where a
+    radius stops the path (a move keeps the least clearance of its cells, module radius.rs)."""
+    clear = [_core.clearance(grid, np.asarray([p], dtype=np.float64)) for p in path]
+    k = int(np.argmin(clear))
+    return tuple(int(v) for v in path[k]), float(clear[k])
 
 
 def cost_to_go(
@@ -671,6 +682,71 @@ def clearance(
     1.5
     """
     return _core.clearance(occupancy(grid, None, "clearance", threshold, unknown), points("path", path))
+
+
+def nearest_free(
+    grid: Any,
+    cell: Sequence[int],
+    *,
+    radius: float = 0.0,
+    threshold: Optional[float] = None,
+    unknown: Optional[str] = None,
+) -> Optional[tuple[int, ...]]:
+    """The free cell nearest ``cell`` whose centre keeps ``radius`` from the obstacles.
+
+    A start or goal the planners accept at that ``radius``: its exact clearance
+    (:func:`clearance` of the cell's centre, measured to the blocked squares and the grid's
+    outside) is at least ``radius``. Cells are examined in shells of growing Chebyshev distance
+    around ``cell``, so the work follows the distance to the answer, not the grid's size.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid or array_like
+        An :class:`~uavplan.OccupancyGrid`, or an array indexed ``[x, y]`` / ``[x, y, z]``
+        (nonzero = blocked) converted once for the call.
+    cell : sequence of int
+        Where to look from (inside the grid; it may be blocked).
+    radius : float, default 0.0
+        The clearance, in cells, the cell's centre must keep (0: any free cell).
+    threshold : float, optional
+        For an array: values ``>= threshold`` are blocked, as in :class:`~uavplan.OccupancyGrid`.
+    unknown : {"blocked", "free"}, optional
+        For an array: what negative values (ROS -1) and NaN mean.
+
+    Returns
+    -------
+    tuple of int or None
+        The nearest such cell by Euclidean distance between centres (``cell`` itself when it
+        qualifies; among equally near ones the smallest coordinates), or None when no cell of
+        the grid keeps ``radius``.
+
+    Raises
+    ------
+    IndexError
+        If ``cell`` lies outside the grid.
+    ValueError
+        If ``cell`` has the wrong number of coordinates or ``radius`` is negative or not finite.
+    TypeError
+        If an argument has the wrong type.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import uavplan
+    >>> grid = np.zeros((12, 12), dtype=bool)
+    >>> grid[6, :] = True                                  # a wall at x = 6
+    >>> uavplan.nearest_free(grid, (6, 6))                 # a blocked cell: its free neighbour
+    (5, 6)
+    >>> uavplan.nearest_free(grid, (5, 1), radius=2.0)     # 2 cells from the wall and the border
+    (3, 2)
+    >>> uavplan.astar(grid, (3, 2), (3, 9), radius=2.0).min_clearance >= 2.0
+    True
+    >>> print(uavplan.nearest_free(grid, (5, 1), radius=6.0))
+    None
+    """
+    grid = occupancy(grid, None, "nearest_free", threshold, unknown)
+    found = _core.nearest_free(grid, _args.cell("cell", cell), radius=real("radius", radius))
+    return None if found is None else tuple(found)
 
 
 def theta_star(

@@ -6,6 +6,7 @@ pub mod cost;
 pub mod distance;
 pub mod heights;
 pub mod line_of_sight;
+pub mod nearest_free;
 pub mod obstacle_count;
 mod obstacle_distance;
 mod occupancy;

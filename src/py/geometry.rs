@@ -1,5 +1,5 @@
 //! Bindings of the geometric queries: line of sight, clearance, path metrics, distance transform.
-use super::convert::{named, path_points, point};
+use super::convert::{cell, named, path_points, point};
 use super::grid::PyOccupancyGrid;
 use super::interrupt::detach;
 use crate::grid::{
@@ -47,6 +47,26 @@ pub fn clearance(
         Some(c) if c.is_finite() => detach(py, |stop| capped_path_clearance(g, &pts, c, stop)),
         _ => detach(py, |stop| path_clearance(g, &pts, stop)),
     }
+}
+
+/// The free cell nearest `cell` whose centre keeps `radius` (see `grid::nearest_free`), as a
+/// tuple of ints, or None when no cell of the grid does.
+#[pyfunction]
+#[pyo3(signature = (grid, cell, radius=0.0))]
+pub fn nearest_free(
+    py: Python<'_>,
+    grid: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = named_cell)] cell: Vec<i64>,
+    #[pyo3(from_py_with = named::radius)] radius: f64,
+) -> PyResult<Option<Vec<usize>>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let found = detach(py, |stop| crate::grid::nearest_free::nearest_free(g, &cell, radius, stop))?;
+    Ok(found.map(|p| p[..g.ndim()].to_vec()))
+}
+
+fn named_cell(obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
+    cell("cell", obj)
 }
 
 #[pyfunction]

@@ -55,7 +55,8 @@ fn too_close(what: &str, p: &[i64], clear: f64, radius: f64) -> crate::CoreError
     let cell: Vec<String> = p.iter().map(i64::to_string).collect();
     invalid!(
         "{what}: cell ({}) is closer than radius {radius} to an obstacle or the grid's border \
-         (its clearance is {clear:.4}); pick a cell with clearance >= radius or a smaller radius",
+         (its clearance is {clear:.4} cells); pick a cell with clearance >= radius \
+         (uavplan.nearest_free(grid, cell, radius=...)) or a smaller radius",
         cell.join(", ")
     )
 }
