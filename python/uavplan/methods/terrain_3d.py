@@ -970,6 +970,10 @@ class Plan3D(_ReturnRate, Result):
         The planner's own result.
     smoothing_note : str
         Why the curvature bound could not be kept, when it could not.
+    message : str
+        Why nothing was found, empty when found: the planner's own message where it has one
+        (:attr:`uavplan.PlanResult.message` of the A*, optimal and Theta* planners), else the
+        status and the work the sampling planner spent.
 
     Examples
     --------
@@ -979,6 +983,12 @@ class Plan3D(_ReturnRate, Result):
     >>> p = methods.plan_3d(terrain, q.start, q.goal, "rrt", seed=2)
     >>> p.method, p.seed, p.smoothing in ("smooth", "repaired"), 0 < p.search_return_rate <= 1
     ('rrt', 2, True, True)
+    >>> import numpy as np
+    >>> walled = np.zeros((8, 8, 4), dtype=bool)
+    >>> walled[4] = True
+    >>> blocked = methods.plan_3d(walled, (1, 1, 1), (6, 6, 1))
+    >>> bool(blocked), blocked.message
+    (False, 'the astar planner ended after 128 expansions without reaching the goal')
     """
 
     method: str
@@ -996,6 +1006,24 @@ class Plan3D(_ReturnRate, Result):
     memory_bytes: int = field(repr=False)
     planner: PlannerResult = field(repr=False)
     smoothing_note: str = ""
+    message: str = ""
+
+
+def _message(method: str, result: Any, work: int) -> str:
+    """:attr:`Plan3D.message`: empty when found, else the planner's own or its status and work."""
+    if result.status == "found":
+        return ""
+    own = getattr(result, "message", "")
+    if own:
+        return own
+    spent = f"after {work} {_WORK.get(method, 'steps')}" if work else "within its limits"
+    if result.status == "budget_exhausted":
+        return f"the {method} planner's budget ran out {spent} before it reached the goal"
+    return f"the {method} planner ended {spent} without reaching the goal"
+
+
+# What Plan3D.work counts for each planner.
+_WORK = {"rrt": "samples", "aco": "ant steps", "astar": "expansions", "optimal": "expansions"}
 
 
 def _run_planner(g: OccupancyGrid, start, goal, method: str, seed: int, options: dict) -> tuple:
@@ -1234,6 +1262,7 @@ def _plan(
         memory_bytes=memory,
         planner=result,
         smoothing_note=note,
+        message=_message(method, result, work),
     )._planned_on(ground)
 
 
