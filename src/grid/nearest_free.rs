@@ -120,7 +120,9 @@ mod tests {
                     let p = [x, y, z];
                     let free = !grid.is_blocked(p);
                     let f = p.map(|v| v as f64);
-                    let ok = free && (radius == 0.0 || meets_radius(segment_clearance(grid, f, f, radius), radius));
+                    let ok = free
+                        && (radius == 0.0
+                            || meets_radius(segment_clearance(grid, f, f, radius), radius));
                     let d2 = (0..3).map(|k| (p[k] - c[k]).pow(2)).sum::<i64>();
                     if ok && best.is_none_or(|(b, q)| (d2, p) < (b, q)) {
                         best = Some((d2, p));
@@ -141,7 +143,11 @@ mod tests {
             seen.dedup();
             let side = 2 * k + 1;
             let inner = (2 * k - 1).max(0);
-            let expected = if d == 2 { side * side - inner * inner } else { side.pow(3) - inner.pow(3) };
+            let expected = if d == 2 {
+                side * side - inner * inner
+            } else {
+                side.pow(3) - inner.pow(3)
+            };
             assert_eq!((n, seen.len()), (expected as usize, expected as usize));
         }
     }
@@ -151,20 +157,32 @@ mod tests {
         let stop = Interrupt::never();
         let mut state = 7u64;
         for case in 0..60 {
-            let shape: Vec<usize> = if case % 3 == 0 { vec![6, 5, 4] } else { vec![9, 7] };
+            let shape: Vec<usize> = if case % 3 == 0 {
+                vec![6, 5, 4]
+            } else {
+                vec![9, 7]
+            };
             let count: usize = shape.iter().product();
             let blocked: Vec<bool> = (0..count)
                 .map(|_| {
-                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
                     (state >> 33) % 10 < 4
                 })
                 .collect();
             let grid = OccupancyGrid::from_blocked(&shape, blocked).unwrap();
-            let c: Vec<i64> = shape.iter().map(|&n| (case as i64 * 5) % n as i64).collect();
+            let c: Vec<i64> = shape
+                .iter()
+                .map(|&n| (case as i64 * 5) % n as i64)
+                .collect();
             let mut full = [0i64; 3];
             full[..c.len()].copy_from_slice(&c);
             for radius in [0.0, 0.5, 0.75, 1.0, 1.5, 2.2] {
-                assert_eq!(nearest_free(&grid, &c, radius, &stop).unwrap(), scanned(&grid, full, radius));
+                assert_eq!(
+                    nearest_free(&grid, &c, radius, &stop).unwrap(),
+                    scanned(&grid, full, radius)
+                );
             }
         }
     }
@@ -173,8 +191,17 @@ mod tests {
     fn bad_arguments_are_named() {
         let grid = OccupancyGrid::empty(&[4, 4]).unwrap();
         let stop = Interrupt::never();
-        assert!(nearest_free(&grid, &[4, 0], 0.0, &stop).unwrap_err().to_string().contains("cell"));
-        assert!(nearest_free(&grid, &[1, 1, 1], 0.0, &stop).unwrap_err().to_string().contains("cell"));
-        assert!(nearest_free(&grid, &[1, 1], -1.0, &stop).unwrap_err().to_string().contains("radius"));
+        assert!(nearest_free(&grid, &[4, 0], 0.0, &stop)
+            .unwrap_err()
+            .to_string()
+            .contains("cell"));
+        assert!(nearest_free(&grid, &[1, 1, 1], 0.0, &stop)
+            .unwrap_err()
+            .to_string()
+            .contains("cell"));
+        assert!(nearest_free(&grid, &[1, 1], -1.0, &stop)
+            .unwrap_err()
+            .to_string()
+            .contains("radius"));
     }
 }

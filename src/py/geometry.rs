@@ -61,7 +61,9 @@ pub fn nearest_free(
 ) -> PyResult<Option<Vec<usize>>> {
     let g = PyOccupancyGrid::coerce(grid)?;
     let g = &*g.get().grid;
-    let found = detach(py, |stop| crate::grid::nearest_free::nearest_free(g, &cell, radius, stop))?;
+    let found = detach(py, |stop| {
+        crate::grid::nearest_free::nearest_free(g, &cell, radius, stop)
+    })?;
     Ok(found.map(|p| p[..g.ndim()].to_vec()))
 }
 

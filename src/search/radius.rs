@@ -94,11 +94,16 @@ impl<'g> RadiusGrid<'g> {
         let inflated = (radius > 0.0)
             .then(|| inflate_to_squares(grid, radius, stop))
             .transpose()?;
+        let inflation_s = if inflated.is_some() {
+            clock.elapsed().as_secs_f64()
+        } else {
+            0.0
+        };
         Ok(Self {
             grid,
             inflated,
             radius,
-            inflation_s: clock.elapsed().as_secs_f64(),
+            inflation_s,
         })
     }
 
@@ -229,6 +234,29 @@ mod tests {
 
     fn cells_to_points(path: &[[usize; 3]]) -> Vec<[f64; 3]> {
         path.iter().map(|c| c.map(|v| v as f64)).collect()
+    }
+
+    #[test]
+    fn elapsed_counts_the_inflation() {
+        let g = grid2(60, &[[30, 30]]);
+        let stop = Interrupt::never();
+        let plain = RadiusGrid::new(&g, 0.0, false, &stop).unwrap();
+        assert_eq!(plain.inflation_s(), 0.0);
+        let rg = RadiusGrid::new(&g, 8.0, false, &stop).unwrap();
+        assert!(rg.inflation_s() > 0.0);
+        let mut ws = Workspace::default();
+        // The search of a start that is its goal takes next to nothing; its time still counts
+        // the inflation before it.
+        let out = rg
+            .astar(
+                &[10, 10],
+                &[10, 10],
+                &SearchOptions::default(),
+                &mut ws,
+                &stop,
+            )
+            .unwrap();
+        assert!(out.elapsed_s >= rg.inflation_s());
     }
 
     #[test]

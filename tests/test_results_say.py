@@ -1,0 +1,148 @@
+"""Results that say what they mean (issue 25, items 5-7): truth is ``found``, ``Plan3D`` has a
+message, :func:`uavplan.nearest_free` against a scan of every cell, the radius's no_path
+message names the narrowest cell, and the map readers' errors name the argument."""
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import uavplan
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+from uavplan import maps, methods
+
+ROS = Path(__file__).resolve().parents[1] / "notebooks" / "data" / "ros"
+
+
+def walled(shape=(10, 10)):
+    grid = np.zeros(shape, dtype=bool)
+    grid[shape[0] // 2] = True
+    return grid
+
+
+@pytest.mark.parametrize(
+    "plan",
+    [
+        lambda g: uavplan.astar(g, (0, 0), (9, 9)),
+        lambda g: uavplan.shortest_path(g, (0, 0), (9, 9)),
+        lambda g: uavplan.theta_star(g, (0, 0), (9, 9)),
+        lambda g: methods.traditional_2d(g, (0, 0), (9, 9)),
+        lambda g: methods.improved_2d(g, (0, 0), (9, 9)),
+    ],
+)
+def test_truth_is_found(plan):
+    open_grid, wall = np.zeros((10, 10), dtype=bool), walled()
+    found, blocked = plan(open_grid), plan(wall)
+    assert (found.status, bool(found)) == ("found", True)
+    assert (blocked.status, bool(blocked)) == ("no_path", False)
+    assert ["found" if r else "missed" for r in (found, blocked)] == ["found", "missed"]
+
+
+def test_budget_exhausted_is_falsy():
+    r = uavplan.astar(np.zeros((30, 30)), (0, 0), (29, 29), max_expansions=3)
+    assert r.status == "budget_exhausted" and not r and r.found is False
+
+
+def test_plan_3d_says_why_nothing_was_found():
+    grid = np.zeros((8, 8, 4), dtype=bool)
+    grid[4] = True
+    for method in ("astar", "optimal", "theta_star"):
+        r = methods.plan_3d(grid, (1, 1, 1), (6, 6, 1), method)
+        assert not r and r.message, method
+    assert "expansions" in methods.plan_3d(grid, (1, 1, 1), (6, 6, 1), "astar").message
+    assert "not reachable" in methods.plan_3d(grid, (1, 1, 1), (6, 6, 1), "optimal").message
+    found = methods.plan_3d(np.zeros((8, 8, 4), dtype=bool), (1, 1, 1), (6, 6, 1))
+    assert found and found.message == ""
+    rrt = methods.plan_3d(grid, (1, 1, 1), (6, 6, 1), "rrt", max_samples=50)
+    assert not rrt and "samples" in rrt.message
+
+
+def scanned(grid, cell, radius):
+    """The nearest accepted cell by trying every cell: free, and its centre's clearance >= radius
+    (uavplan.clearance), ties to the smallest coordinates."""
+    best = None
+    for p in np.ndindex(grid.shape):
+        if grid[p] or (radius > 0 and uavplan.clearance(grid, [p]) < radius * (1 - 1e-12)):
+            continue
+        key = (sum((a - b) ** 2 for a, b in zip(p, cell)), p)
+        best = key if best is None or key < best else best
+    return None if best is None else best[1]
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    hnp.arrays(bool, st.sampled_from([(7, 6), (9, 9), (4, 5, 3)]), elements=st.booleans()),
+    st.data(),
+    st.sampled_from([0.0, 0.5, 0.75, 1.0, 1.2, 1.5, 2.0]),
+)
+def test_nearest_free_is_the_nearest_cell_a_scan_accepts(grid, data, radius):
+    cell = tuple(data.draw(st.integers(0, n - 1)) for n in grid.shape)
+    found = uavplan.nearest_free(grid, cell, radius=radius)
+    assert found == scanned(grid, cell, radius)
+    if found is not None and radius > 0:
+        # The planners accept it as an end at that radius (no ValueError).
+        uavplan.astar(grid, found, found, radius=radius)
+
+
+def test_nearest_free_refuses_bad_arguments():
+    grid = np.zeros((5, 5))
+    with pytest.raises(IndexError, match="cell"):
+        uavplan.nearest_free(grid, (5, 0))
+    with pytest.raises(ValueError, match="cell"):
+        uavplan.nearest_free(grid, (1, 1, 1))
+    with pytest.raises(ValueError, match="radius"):
+        uavplan.nearest_free(grid, (1, 1), radius=-1)
+    with pytest.raises(TypeError, match="cell"):
+        uavplan.nearest_free(grid, (1.5, 1))
+
+
+def test_a_radius_no_path_names_the_narrowest_cell_in_cells():
+    grid = np.zeros((20, 20), dtype=bool)
+    grid[10, :] = True
+    grid[10, 9:12] = False  # a gap three cells wide
+    r = uavplan.astar(grid, (3, 3), (16, 16), radius=2.0)
+    assert r.status == "no_path"
+    free = uavplan.astar(grid, (3, 3), (16, 16))
+    clear = [uavplan.clearance(grid, [p]) for p in free.path]
+    k = int(np.argmin(clear))
+    assert f"narrowest at cell {tuple(int(v) for v in free.path[k])}, clearance {clear[k]:.4g} cells" in r.message
+    assert clear[k] < 2.0 and "in cells" in r.message
+    for plan in (uavplan.shortest_path, uavplan.theta_star):
+        assert "narrowest at cell" in plan(grid, (3, 3), (16, 16), radius=2.0).message
+
+
+def test_an_end_too_close_points_to_nearest_free():
+    with pytest.raises(ValueError, match=r"nearest_free"):
+        uavplan.astar(walled((20, 20)), (0, 0), (19, 19), radius=2.0)
+
+
+def test_a_pgm_given_for_the_yaml_is_named():
+    with pytest.raises(ValueError, match=r"yaml_path: .*depot\.pgm.*an image.*\.yaml"):
+        maps.load_ros_map(ROS / "depot.pgm")
+
+
+def test_a_missing_movingai_map_names_the_argument_and_file(tmp_path):
+    with pytest.raises(FileNotFoundError, match=r"path: no MovingAI map .*nope\.map.*no such file"):
+        maps.load_movingai(tmp_path / "nope.map")
+    with pytest.raises(FileNotFoundError, match="a directory"):
+        maps.load_movingai(tmp_path)
+
+
+@pytest.mark.parametrize("module, package", [("yaml", "PyYAML"), ("PIL.Image", "Pillow")])
+def test_the_ros_reader_says_which_extra_to_install(monkeypatch, module, package):
+    monkeypatch.setitem(sys.modules, module, None)
+    with pytest.raises(ImportError, match=rf"needs {package}: pip install 'uavplan\[ros\]'"):
+        maps.load_ros_map(ROS / "depot.yaml")
+
+
+def test_the_maps_folder_message_says_where_it_looked(monkeypatch, tmp_path):
+    monkeypatch.delenv("UAVPLAN_MOVINGAI_DIR", raising=False)
+    monkeypatch.chdir(tmp_path)
+    text = maps.movingai_dir_searched()
+    assert str(tmp_path) in text and "UAVPLAN_MOVINGAI_DIR is unset" in text and "set UAVPLAN_MOVINGAI_DIR" in text
+    assert "None" not in text
+    monkeypatch.setenv("UAVPLAN_MOVINGAI_DIR", os.fspath(tmp_path / "m"))
+    assert f"$UAVPLAN_MOVINGAI_DIR={tmp_path / 'm'}" in maps.movingai_dir_searched()
