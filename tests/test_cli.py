@@ -191,3 +191,173 @@ def test_bad_layer_arguments_exit_2(tmp_path, monkeypatch, extra, message, capsy
     argv = ["plan", str(DEPOT), "--start", "30,30", "--goal", "560,270", *extra]
     assert cli.main(argv) == 2
     assert message in capsys.readouterr().err
+
+
+# The depot map: 0.05 m cells, origin (0, 0), no yaw, so x m lies in cell floor(x / 0.05 - 0.5 + 0.5).
+METRIC = ["--units", "m", "--start", "1.5,1.5", "--goal", "28,13.5", "--radius", "0.25"]
+
+
+def test_plan_in_metres_writes_the_path_in_metres(tmp_path, capsys):
+    import numpy as np
+    from uavplan import clearance, shortest_path
+
+    csv, npy = tmp_path / "path.csv", tmp_path / "path.npy"
+    assert cli.main(["plan", str(DEPOT), *METRIC, "--out", str(csv), "--out", str(npy)]) == 0
+    printed = capsys.readouterr().out
+    # 1.5 m / 0.05 = 30 cells from the corner: the boundary of cells 29 and 30, read as 30;
+    # 0.25 m = 5 cells.
+    grid = maps.load_ros_map(DEPOT).grid
+    cells = shortest_path(grid, (30, 30), (560, 270), radius=5.0)
+    expected = (cells.path + 0.5) * 0.05
+    lines = csv.read_text().splitlines()
+    assert lines[0] == "x_m,y_m"
+    np.testing.assert_allclose(np.loadtxt(csv, delimiter=",", skiprows=1), expected, rtol=1e-9)
+    np.testing.assert_allclose(np.load(npy), expected, rtol=1e-12)
+    assert clearance(grid, np.load(npy) / 0.05 - 0.5) >= 5.0 - 1e-9
+    assert f"length:     {cells.length:.6f} cells ({cells.length * 0.05:.4f} m)" in printed
+    assert f"written:    {csv} (path, CSV, metres)" in printed
+
+
+def test_plan_in_cells_writes_cells_and_a_figure(tmp_path, capsys):
+    import numpy as np
+    from uavplan import shortest_path
+
+    pytest.importorskip("matplotlib")
+    csv, png = tmp_path / "path.csv", tmp_path / "path.png"
+    assert cli.main(["plan", str(MAP), "--start", "0,0", "--goal", "31,31", "--out", str(csv), "--out", str(png)]) == 0
+    assert csv.read_text().splitlines()[0] == "x_cell,y_cell"
+    expected = shortest_path(maps.load_movingai(MAP), (0, 0), (31, 31)).path
+    np.testing.assert_array_equal(np.loadtxt(csv, delimiter=",", skiprows=1), expected)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"written:    {png} (figure)" in capsys.readouterr().out
+
+
+@pytest.fixture
+def no_search(monkeypatch):
+    """Every planner the CLI calls fails the test: arguments must be refused before any search."""
+    import uavplan.methods
+    import uavplan.search
+
+    def searched(*args, **kwargs):
+        raise AssertionError("planned before the arguments were checked")
+
+    for module, name in [(uavplan.search, "shortest_path"), (uavplan.search, "astar")] + [
+        (uavplan.methods, m) for m in ("traditional_2d", "improved_2d", "plan_3d", "mission_3d")
+    ]:
+        monkeypatch.setattr(module, name, searched)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--out", "m.plan"], "--out: needs the map's place on the Earth, --origin"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--vehicle", "max_speed=3,top_speed=4"], "--vehicle: unknown limit(s) top_speed"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--vehicle", "max_speed=3"], "--vehicle: missing max_accel"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--out", "p.txt"], "--out: expected a file ending in .csv"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--out", "nowhere/p.csv"], "does not exist"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--max-curvature", "0.1"], "--max-curvature: only"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--radius", "-1"], "--radius"),
+        ([str(DEPOT), "--start", "30,30", "--goal", "560,270", "--acceptance-radius", "-1"], "--acceptance-radius"),
+        ([str(DEPOT), "--start", "30.5,30", "--goal", "560,270"], "--start: cells are integers"),
+        ([str(DEPOT), "--units", "m", "--start", "1.5,1.5", "--goal", "99,13.5"], "--goal: 99,13.5 m lies in cell (1980, 270), outside"),
+        ([str(DEPOT), "--units", "m", "--start", "1.5,1.5,1", "--goal", "9,9"], "--start: this map's frame has 2 axes"),
+        ([str(DEPOT), "--units", "m", "--cell-size", "1", "--start", "1,1", "--goal", "9,9"], "--cell-size"),
+        ([str(DEPOT), "--threshold", "150", "--start", "30,30", "--goal", "560,270"], "--threshold"),
+        ([str(MAP), "--units", "m", "--start", "0,0", "--goal", "31,31"], "--units m: random-32-32-20.map has no metric frame"),
+        ([str(MAP), "--threshold", "0.5", "--start", "0,0", "--goal", "31,31"], "--threshold"),
+        ([str(MAP), "--unknown-as-free", "--start", "0,0", "--goal", "31,31"], "--unknown-as-free"),
+    ],
+)
+def test_every_argument_is_checked_before_planning(argv, message, no_search, capsys):
+    assert cli.main(["plan", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("uavplan plan: error:") and message in err
+
+
+def test_threshold_and_unknown_as_free_read_a_npy(tmp_path, capsys):
+    import numpy as np
+
+    values = np.zeros((9, 9))
+    values[4, :] = 0.3  # a wall of 30 % occupancy
+    np.save(tmp_path / "p.npy", values)
+    argv = ["plan", str(tmp_path / "p.npy"), "--start", "0,0", "--goal", "8,8"]
+    assert cli.main(argv) == 1  # nonzero is blocked
+    assert cli.main([*argv, "--threshold", "0.5"]) == 0
+    values[4, :] = np.nan
+    np.save(tmp_path / "p.npy", values)
+    assert cli.main(argv) == 2 and "NaN" in capsys.readouterr().err
+    assert cli.main([*argv, "--unknown-as-free"]) == 0
+
+
+def test_a_ros_threshold_reads_the_occupancy_values(capsys):
+    import numpy as np
+    from uavplan import OccupancyGrid, shortest_path
+
+    m = maps.load_ros_map(Path(DEPOT).with_name("tb3_sandbox.yaml"), unknown_as_free=True)
+    free = [tuple(int(v) for v in c) for c in np.argwhere(~m.grid)[[0, -1]]]
+    argv = ["plan", str(Path(DEPOT).with_name("tb3_sandbox.yaml")), "--start", ",".join(map(str, free[0])),
+            "--goal", ",".join(map(str, free[1])), "--threshold", "50", "--unknown-as-free", "--method", "astar"]
+    expected = shortest_path(OccupancyGrid(m.occupancy, threshold=50, unknown="free"), free[0], free[1])
+    code = cli.main(argv)
+    out = capsys.readouterr().out
+    assert code == (0 if expected.found else 1) and f"status:     {expected.status}" in out
+
+
+def test_max_curvature_in_metres_is_converted_to_cells(capsys):
+    from uavplan import methods
+
+    argv = ["plan", str(DEPOT), "--units", "m", "--start", "1.5,1.5", "--goal", "28,13.5", "--method", "improved_2d",
+            "--radius", "0.25", "--max-curvature", "2"]
+    assert cli.main(argv) == 0
+    expected = methods.improved_2d(maps.load_ros_map(DEPOT).grid, (30, 30), (560, 270), radius=5.0, max_curvature=0.1)
+    assert f"length:     {expected.length:.6f} cells" in capsys.readouterr().out
+
+
+def test_a_plan_file_flies_at_the_vehicles_speed_with_merged_legs(tmp_path, capsys):
+    import json
+
+    plan = tmp_path / "m.plan"
+    argv = ["plan", str(DEPOT), "--start", "30,30", "--goal", "560,270", "--method", "improved_2d",
+            "--origin", "47.397742,8.545594,488", "--altitude", "2", "--out", str(plan),
+            "--vehicle", "max_speed=3,max_accel=1.5,max_climb_rate=1,max_descent_rate=0.8", "--acceptance-radius", "2"]
+    for radius in ("0", "5"):
+        assert cli.main([*argv, "--radius", radius]) == 0
+        printed = capsys.readouterr().out
+        mission = json.loads(plan.read_text())["mission"]
+        assert (mission["cruiseSpeed"], mission["hoverSpeed"]) == (3.0, 3.0)
+        legs = [i for i in mission["items"] if i["command"] == 16]
+        assert all(i["params"][1] == 2.0 for i in legs)
+        lengths = _leg_lengths_m(mission["plannedHomePosition"], [i["params"][4:6] for i in legs])
+        short = sum(length < 2.0 for length in lengths[:-1])
+        assert f"legs:       {len(lengths)}, " in printed
+        if radius == "0":
+            assert short == 0, lengths  # line of sight lets every short leg merge
+        else:
+            # Around the corners a 5-cell radius keeps, merged legs would cut inside the radius.
+            assert short > 0 and f"{short} shorter than the acceptance radius kept" in printed
+
+
+def _leg_lengths_m(home, points):
+    """Leg lengths in metres between [lat, lon] points from home, on the local sphere (WGS84's
+    radius of curvature at the latitude; errors far below a millimetre over tens of metres)."""
+    import math
+
+    lat0 = math.radians(home[0])
+    a, e2 = 6378137.0, 6.69437999014e-3
+    north = a * (1 - e2) / (1 - e2 * math.sin(lat0) ** 2) ** 1.5
+    east = a / math.sqrt(1 - e2 * math.sin(lat0) ** 2) * math.cos(lat0)
+    xy = [(math.radians(lon) * east, math.radians(lat) * north) for lat, lon in [home[:2], *points]]
+    return [math.dist(p, q) for p, q in zip(xy, xy[1:])]
+
+
+def test_the_installed_command_runs_as_a_subprocess(tmp_path):
+    import subprocess
+
+    csv = tmp_path / "p.csv"
+    run = subprocess.run([sys.executable, "-m", "uavplan.cli", "plan", str(DEPOT), *METRIC, "--out", str(csv)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "status:     found" in run.stdout and csv.read_text().startswith("x_m,y_m\n")
+    bad = subprocess.run([sys.executable, "-m", "uavplan.cli", "plan", str(DEPOT), *METRIC, "--out", str(tmp_path / "m.plan")],
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "--origin" in bad.stderr and "status:" not in bad.stdout

@@ -339,6 +339,9 @@ def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve) -> 
     altitude = {"altitude": args.altitude} if waypoints.shape[1] == 2 else {}
     # Legs shorter than the acceptance radius merge only where the merged leg keeps the radius.
     legs = {"acceptance_radius": args.acceptance_radius, "grid": grid, "radius": q.radius}
+    missions = [o for o in q.outputs if o.suffix in (".plan", ".waypoints")]
+    if missions:
+        _print_legs(export.mission_waypoints(waypoints, q.earth, **legs), q.earth, args.acceptance_radius)
     for out in (o for o in q.outputs if o.suffix in OUTPUTS):
         if out.suffix == ".waypoints":
             export.write_waypoints(waypoints, q.earth, out, takeoff_altitude=args.altitude, end="land", **legs, **altitude)
@@ -351,6 +354,17 @@ def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve) -> 
             export.write_geojson(trajectory, q.earth, out, altitude=args.altitude if waypoints.shape[1] == 2 else 0.0)
         print(f"written:    {out} ({OUTPUTS[out.suffix]})")
     return 0 if trajectory.feasible else 3
+
+
+def _print_legs(waypoints, earth, acceptance_radius: float) -> None:
+    """The mission's legs, and how many stayed shorter than the acceptance radius (merging them
+    would have passed closer than the radius to an obstacle)."""
+    import numpy as np
+
+    lengths = np.linalg.norm(np.diff(earth.to_enu(waypoints), axis=0), axis=1)
+    short = int((lengths[:-1] < acceptance_radius).sum())
+    note = f"; {short} shorter than the acceptance radius kept: merged, they would pass closer than --radius to an obstacle" if short else ""
+    print(f"legs:       {len(lengths)}, {lengths.min():.2f} to {lengths.max():.2f} m{note}")
 
 
 def _floats(count: int):
