@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+import uavplan
 from uavplan import astar, export
 from uavplan.flight import Vehicle, time_parametrize
 from uavplan.geo import GeoFrame, MapFrame
@@ -195,3 +197,79 @@ def test_geojson_of_a_trajectory(tmp_path):
     np.testing.assert_allclose(coords[:, 2], geo[:, 2] + 20.0)
     assert doc["properties"]["times_s"] == list(tr.t)
     assert doc["properties"]["length_m"] == pytest.approx(tr.length)
+
+
+def _polyline_distance(p: np.ndarray, poly: np.ndarray) -> float:
+    """Exact distance from point ``p`` to the polyline ``poly`` (by hand, segment by segment)."""
+    best = math.inf
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        t = 0.0 if not ab.any() else float(np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0))
+        best = min(best, float(np.linalg.norm(p - (a + t * ab))))
+    return best
+
+
+@settings(deadline=None, max_examples=80)
+@given(
+    hnp.arrays(np.float64, st.tuples(st.integers(2, 12), st.sampled_from([2, 3])), elements=st.floats(-20, 20)),
+    st.floats(0.1, 12.0),
+)
+def test_short_legs_merge_and_the_legs_stay_within_the_acceptance_radius(path, accept):
+    frame = GeoFrame(47.4, 8.5, 400.0, 1.5, vertical_cell=1.5)
+    corners = export.mission_waypoints(path, frame)
+    merged = export.mission_waypoints(path, frame, acceptance_radius=accept)
+    enu, planned = frame.to_enu(merged), frame.to_enu(corners)
+    # The waypoints are corners of the path (up to the rounding of a + (b - a)), its ends kept.
+    assert np.allclose(merged[[0, -1]], corners[[0, -1]], atol=1e-9)
+    assert all(np.abs(corners - p).max(axis=1).min() <= 1e-9 for p in merged)
+    legs = np.linalg.norm(np.diff(enu, axis=0), axis=1)
+    assert (legs[:-1] >= accept).all()
+    for a, b in zip(enu[:-1], enu[1:]):
+        for t in np.linspace(0.0, 1.0, 41):
+            assert _polyline_distance(a + t * (b - a), planned) < accept * (1 + 1e-9) + 1e-9
+
+
+def test_merged_legs_keep_the_radius_on_the_grid():
+    grid = np.zeros((40, 40), dtype=bool)
+    grid[12:28, 12:28] = True
+    frame = GeoFrame(47.4, 8.5, 400.0, 0.5)
+    for radius in (0.0, 1.5):
+        path = astar(grid, (2, 2), (37, 37), radius=radius).path
+        free = export.mission_waypoints(path, frame, acceptance_radius=4.0)
+        kept = export.mission_waypoints(path, frame, acceptance_radius=4.0, grid=grid, radius=radius)
+        assert len(free) <= len(kept)
+        for a, b in zip(kept[:-1], kept[1:]):
+            if radius == 0.0:
+                assert uavplan.line_of_sight(grid, a, b)
+            else:
+                assert uavplan.clearance(grid, [a, b]) >= radius
+
+
+def test_the_plan_flies_at_the_vehicles_speeds(tmp_path):
+    quad = Vehicle(max_speed=3.0, max_accel=1.5, max_climb_rate=1.0, max_descent_rate=0.8)
+    out = tmp_path / "m.plan"
+    path = [[0, 0], [10, 0], [10, 8]]
+    doc = export.write_qgc_plan(path, ZURICH, out, altitude=10.0, vehicle=quad)
+    assert (doc["mission"]["cruiseSpeed"], doc["mission"]["hoverSpeed"]) == (3.0, 3.0)
+    assert json.loads(out.read_text())["mission"]["hoverSpeed"] == 3.0
+    assert export.write_qgc_plan(path, ZURICH, out, altitude=10.0, vehicle=quad, hover_speed=2.0)["mission"]["hoverSpeed"] == 2.0
+    with pytest.raises(ValueError, match="hover_speed: 5.0 m/s is above the vehicle's max_speed 3.0"):
+        export.write_qgc_plan(path, ZURICH, out, altitude=10.0, vehicle=quad, hover_speed=5.0)
+    with pytest.raises(TypeError, match="vehicle"):
+        export.write_qgc_plan(path, ZURICH, out, altitude=10.0, vehicle={"max_speed": 3.0})
+    plain = export.write_qgc_plan(path, ZURICH, out, altitude=10.0)["mission"]
+    assert (plain["cruiseSpeed"], plain["hoverSpeed"]) == (15.0, 5.0)
+
+
+def test_merged_waypoints_read_back_in_pymavlink(tmp_path):
+    mavwp = pytest.importorskip("pymavlink.mavwp")
+    out = tmp_path / "m.waypoints"
+    path = [[0, 0], [1, 0], [1, 1], [2, 1], [30, 1], [30, 20]]  # three legs of 2 m or less at 2 m cells
+    items = export.write_waypoints(path, ZURICH, out, altitude=10.0, acceptance_radius=5.0)
+    loader = mavwp.MAVWPLoader()
+    assert loader.load(str(out)) == 1 + len(items) == 3
+    assert [loader.wp(i).param2 for i in (1, 2)] == [5.0, 5.0]
+    with pytest.raises(ValueError, match="max_spacing: 2.0 m is below acceptance_radius=5.0"):
+        export.write_waypoints(path, ZURICH, out, altitude=10.0, acceptance_radius=5.0, max_spacing=2.0)
+    with pytest.raises(ValueError, match="acceptance_radius"):
+        export.mission_waypoints(path, ZURICH, acceptance_radius=-1.0)
