@@ -20,6 +20,7 @@ __all__ = [
     "fillet",
     "fusion_run",
     "line_of_sight",
+    "nearest_free",
     "paper_terrain",
     "paper_terrain_points",
     "paper_terrain_surface",

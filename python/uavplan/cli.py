@@ -106,7 +106,7 @@ def _plan(args: argparse.Namespace) -> int:
         return 1
     for out in query.outputs:
         if out.suffix in PATH_OUTPUTS:
-            _write_path(out, grid, curve, query.metres)
+            _write_path(out, grid, curve, query.metres, f"{Path(args.map).name}: {args.method}")
     if query.vehicle is not None:
         return _fly(args, query, frame, grid, waypoints, curve)
     return 0
@@ -295,7 +295,7 @@ def _run_method(args: argparse.Namespace, grid, q: _Query):
     return r, r.waypoints, r.path
 
 
-def _write_path(out: Path, grid, path, metres) -> None:
+def _write_path(out: Path, grid, path, metres, title: str) -> None:
     """The planned path as CSV (a header naming the columns and their unit) or .npy, in metres
     of the map's frame with ``--units m`` (else cells), or its figure (:func:`uavplan.plot.plot_path`)."""
     import numpy as np
@@ -307,7 +307,7 @@ def _write_path(out: Path, grid, path, metres) -> None:
         matplotlib.use("Agg")
         from .plot import plot_path
 
-        ax = plot_path(grid, points, title=out.stem)
+        ax = plot_path(grid, points, title=title)
         ax.figure.savefig(out, dpi=150, bbox_inches="tight")
         import matplotlib.pyplot as plt
 
@@ -663,7 +663,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     -------
     int
         The exit status: 0 on success, 1 when ``plan`` found no path, 2 when a map, a cell or
-        an option is refused (the error is printed to stderr).
+        an option is refused (the error is printed to stderr; ``plan`` checks every argument
+        before it searches), 3 when a flown path breaks a vehicle limit.
 
     Raises
     ------
@@ -676,6 +677,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     >>> main(["plan", "tests/data/random-32-32-20.map", "--start", "0,0", "--goal", "31,31"])  # doctest: +ELLIPSIS
     method:     shortest (jps)
     status:     found
+    ...
+    0
+    >>> main(["plan", "notebooks/data/ros/depot.yaml", "--units", "m", "--start", "1.5,1.5",
+    ...       "--goal", "28,13.5", "--radius", "0.25"])  # doctest: +ELLIPSIS
+    method:     shortest (jps)
+    status:     found
+    cost:       629.411255
+    length:     629.411255 cells (31.4706 m)
     ...
     0
     """
