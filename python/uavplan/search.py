@@ -723,25 +723,25 @@ def nearest_free(
     Raises
     ------
     IndexError
-        If ``cell`` lies outside the grid.
+        If ``cell`` lies outside the grid (the message names the axis and its range).
     ValueError
         If ``cell`` has the wrong number of coordinates or ``radius`` is negative or not finite.
     TypeError
-        If an argument has the wrong type.
+        If ``cell`` is not integers, or the grid or ``radius`` has the wrong type.
 
     Examples
     --------
     >>> import numpy as np
-    >>> import uavplan
-    >>> grid = np.zeros((12, 12), dtype=bool)
-    >>> grid[6, :] = True                                  # a wall at x = 6
-    >>> uavplan.nearest_free(grid, (6, 6))                 # a blocked cell: its free neighbour
+    >>> from uavplan import astar, nearest_free
+    >>> hall = np.zeros((12, 12), dtype=bool)
+    >>> hall[6, :] = True                             # a wall at x = 6
+    >>> nearest_free(hall, (6, 6))                    # a blocked cell: its free neighbour
     (5, 6)
-    >>> uavplan.nearest_free(grid, (5, 1), radius=2.0)     # 2 cells from the wall and the border
+    >>> nearest_free(hall, (5, 1), radius=2.0)        # 2 cells from the wall and the border
     (3, 2)
-    >>> uavplan.astar(grid, (3, 2), (3, 9), radius=2.0).min_clearance >= 2.0
+    >>> astar(hall, (3, 2), (3, 9), radius=2.0).min_clearance >= 2.0
     True
-    >>> print(uavplan.nearest_free(grid, (5, 1), radius=6.0))
+    >>> print(nearest_free(hall, (5, 1), radius=6.0))
     None
     """
     grid = occupancy(grid, None, "nearest_free", threshold, unknown)
