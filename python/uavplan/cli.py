@@ -684,13 +684,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
     Examples
     --------
+    >>> from uavplan import data
     >>> from uavplan.cli import main
-    >>> main(["plan", "tests/data/random-32-32-20.map", "--start", "0,0", "--goal", "31,31"])  # doctest: +ELLIPSIS
+    >>> main(["plan", str(data.path("random-32-32-20.map")), "--start", "0,0", "--goal", "31,31"])  # doctest: +ELLIPSIS
     method:     shortest (jps)
     status:     found
     ...
     0
-    >>> main(["plan", "notebooks/data/ros/depot.yaml", "--units", "m", "--start", "1.5,1.5",
+    >>> main(["plan", str(data.path("depot.yaml")), "--units", "m", "--start", "1.5,1.5",
     ...       "--goal", "28,13.5", "--radius", "0.25"])  # doctest: +ELLIPSIS
     method:     shortest (jps)
     status:     found
