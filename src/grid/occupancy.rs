@@ -20,6 +20,8 @@ pub struct OccupancyGrid {
     blocked: usize,
     counts: OnceLock<ObstacleCounts>,
     pub(super) bit_tables: OnceLock<super::bit_rows::BitTables>,
+    /// JPS+ jump tables without and with corner cutting, built by `precompute_jumps`.
+    pub(crate) jump_tables: [OnceLock<crate::search::JumpTable>; 2],
 }
 
 impl OccupancyGrid {
@@ -97,6 +99,7 @@ impl OccupancyGrid {
             blocked,
             counts: OnceLock::new(),
             bit_tables: OnceLock::new(),
+            jump_tables: Default::default(),
         })
     }
 

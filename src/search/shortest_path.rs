@@ -5,6 +5,7 @@
 use super::astar::{astar_with, MoveCosts, SearchOptions, SearchOutcome};
 use super::jps::{jps, JumpOptions};
 use super::jps3d::jps3d;
+use super::jps_plus::jps_plus;
 use super::jpsw::jpsw;
 use super::radius::RadiusGrid;
 use super::workspace::{Workspace, WorkspacePool};
@@ -20,6 +21,9 @@ pub enum Algorithm {
     Auto,
     Jps,
     Astar,
+    /// JPS on a grid's precomputed jumps (`OccupancyGrid::precompute_jumps`): what `Auto` and
+    /// `Jps` run where the table for the corner rule was built; a result's name, not an option.
+    JpsPlus,
 }
 
 impl Algorithm {
@@ -30,6 +34,7 @@ impl Algorithm {
             Algorithm::Auto => "auto",
             Algorithm::Jps => "jps",
             Algorithm::Astar => "astar",
+            Algorithm::JpsPlus => "jps+",
         }
     }
 
@@ -162,14 +167,19 @@ pub fn shortest_path_with(
             corner_cutting: options.corner_cutting,
             max_expansions: options.max_expansions,
         };
+        let table = grid.jump_table(options.corner_cutting);
         let out = match costs {
             MoveCosts::Cells(c, model) => jpsw(grid, c, model, start, goal, &o, ws, stop)?,
             MoveCosts::Length if grid.ndim() == 3 => jps3d(grid, start, goal, &o, ws, stop)?,
-            MoveCosts::Length => jps(grid, start, goal, &o, ws, stop)?,
+            MoveCosts::Length => match table {
+                Some(t) => jps_plus(grid, t, start, goal, &o, ws, stop)?,
+                None => jps(grid, start, goal, &o, ws, stop)?,
+            },
         };
+        let plus = table.is_some() && matches!(costs, MoveCosts::Length);
         return Ok(ShortestPath {
             outcome: out.outcome,
-            algorithm,
+            algorithm: if plus { Algorithm::JpsPlus } else { algorithm },
             jump_points: Some(out.jump_points),
         });
     }

@@ -207,6 +207,8 @@ impl PagedNodes {
 pub struct Workspace {
     pub(crate) nodes: PagedNodes,
     pub(crate) open: OpenList<OpenEntry>,
+    /// JPS+'s records (`jps_plus.rs`).
+    pub(crate) plus: super::jps_plus::PlusNodes,
 }
 
 impl Workspace {
@@ -221,7 +223,7 @@ impl Workspace {
 
     /// Bytes of search memory held: node pages, page table and open list.
     pub(crate) fn bytes(&self) -> usize {
-        self.nodes.bytes() + self.open.capacity_bytes()
+        self.nodes.bytes() + self.open.capacity_bytes() + self.plus.bytes()
     }
 
     /// Drops the node pages and the open list's storage beyond `cap` bytes each.
