@@ -12,7 +12,7 @@ asked for: matplotlib is an extra).
 import sys as _sys
 
 from . import baselines, costs, experiments, maps, methods, metrics, postprocess, search
-from ._core import CostGrid, OccupancyGrid
+from ._core import CostGrid, JumpTable, OccupancyGrid
 from .maps import terrain
 from .methods import fusion
 from .result import PlanResult, Status
@@ -36,6 +36,7 @@ __all__ = [
     "ALGORITHMS",
     "CostGrid",
     "HEURISTICS",
+    "JumpTable",
     "OccupancyGrid",
     "PlanResult",
     "Status",

@@ -1,6 +1,6 @@
 //! `uavplan.OccupancyGrid`: a NumPy array taken once into core storage, with the search
 //! workspaces that repeated queries on it reuse.
-use super::convert::{real, type_name};
+use super::convert::{named, real, type_name};
 use super::interrupt::detach;
 use crate::grid::{distance, heights, OccupancyGrid};
 use crate::search::WorkspacePool;
@@ -517,11 +517,109 @@ impl PyOccupancyGrid {
         Ok(Self::wrap(out))
     }
 
+    /// Precomputes the jumps of JPS+ for one corner rule and keeps them with the grid.
+    ///
+    /// For every free cell and each of the eight directions, the distance to the next jump
+    /// point or to the wall (Harabor & Grastien, ICAPS 2014, "Improving Jump Point Search"),
+    /// 16 bytes per cell. From then on `shortest_path` on this grid, with that corner rule,
+    /// runs JPS+ on the table (its result's `algorithm` is "jps+") unless `radius` or the
+    /// options leave jump-point search (costs, several goals, fewer neighbours). The grid's
+    /// cells never change, so the table never goes stale: grids derived from this one
+    /// (`inflate`, `with_heights`, the inflation of `radius=`) have their own cells and no
+    /// table. Built once per rule: a later call returns the same report without rebuilding.
+    /// The interpreter is released meanwhile and Ctrl-C interrupts it.
+    ///
+    /// Parameters
+    /// ----------
+    /// corner_cutting : bool, optional
+    ///     The corner rule the table serves, as `shortest_path`'s (default False, the MovingAI
+    ///     rule); call once with each to serve both.
+    ///
+    /// Returns
+    /// -------
+    /// JumpTable
+    ///     The rule, the build time and the bytes held.
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     If `corner_cutting` is not a bool.
+    /// ValueError
+    ///     If the grid is not 2D.
+    /// MemoryError
+    ///     If the table cannot be allocated.
+    /// KeyboardInterrupt
+    ///     On Ctrl-C.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> import uavplan
+    /// >>> g = uavplan.OccupancyGrid(np.zeros((30, 20), dtype=bool))
+    /// >>> t = g.precompute_jumps()
+    /// >>> t.corner_cutting, t.bytes >= 32 * 22 * 16
+    /// (False, True)
+    /// >>> uavplan.shortest_path(g, (0, 0), (29, 5)).algorithm
+    /// 'jps+'
+    #[pyo3(signature = (*, corner_cutting=false))]
+    fn precompute_jumps(
+        &self,
+        py: Python<'_>,
+        #[pyo3(from_py_with = named::corner_cutting)] corner_cutting: bool,
+    ) -> PyResult<PyJumpTable> {
+        let grid = &*self.grid;
+        let t = detach(py, |stop| grid.precompute_jumps(corner_cutting, stop))?;
+        Ok(PyJumpTable {
+            corner_cutting: t.corner_cutting(),
+            build_s: t.build_s(),
+            bytes: t.bytes(),
+        })
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "OccupancyGrid(shape={:?}, blocked={})",
             self.grid.shape(),
             self.grid.blocked_count()
+        )
+    }
+}
+
+/// What `OccupancyGrid.precompute_jumps` built: the JPS+ jump table of a grid for one corner
+/// rule, kept with the grid.
+///
+/// Attributes
+/// ----------
+/// corner_cutting : bool
+///     The corner rule it serves.
+/// build_s : float
+///     Seconds the build took (the first call's).
+/// bytes : int
+///     Bytes it holds.
+///
+/// Examples
+/// --------
+/// >>> import uavplan
+/// >>> uavplan.OccupancyGrid([[0, 0], [0, 1]]).precompute_jumps(corner_cutting=True).corner_cutting
+/// True
+#[pyclass(name = "JumpTable", module = "uavplan", frozen)]
+pub struct PyJumpTable {
+    #[pyo3(get)]
+    corner_cutting: bool,
+    #[pyo3(get)]
+    build_s: f64,
+    #[pyo3(get)]
+    bytes: usize,
+}
+
+#[pymethods]
+impl PyJumpTable {
+    fn __repr__(&self) -> String {
+        format!(
+            "JumpTable(corner_cutting={}, build_s={:.6}, bytes={})",
+            if self.corner_cutting { "True" } else { "False" },
+            self.build_s,
+            self.bytes
         )
     }
 }

@@ -32,6 +32,7 @@ impl From<CoreError> for PyErr {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
+    m.add_class::<grid::PyJumpTable>()?;
     m.add_class::<cost_grid::PyCostGrid>()?;
     m.add_function(wrap_pyfunction!(search::cost_to_go, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;

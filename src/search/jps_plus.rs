@@ -42,7 +42,7 @@ pub struct JumpTable {
 }
 
 impl JumpTable {
-    /// The table of `grid` (2D) under `corner_cutting`; `stop` is polled every 1024 lines.
+    /// The table of `grid` (2D) under `corner_cutting`; `stop` is polled every 1024 cells.
     pub fn build(grid: &OccupancyGrid, corner_cutting: bool, stop: &Interrupt) -> Result<Self> {
         let clock = Instant::now();
         if grid.ndim() != 2 {
@@ -64,23 +64,25 @@ impl JumpTable {
         // A jump's value follows from its next cell's, so each pass visits cells in the order
         // that puts that cell first: descending storage order for positive offsets (east,
         // north, north-east, south-east), ascending for the others. Straight jumps come first:
-        // diagonal ones read them.
+        // diagonal ones read them. The border is blocked, so it is skipped with the obstacles.
+        let cells = grid.cells();
+        let inner = py + 1..cells.len() - py - 1;
+        let mut visited = 0u64;
         for dirs in [[0, 2], [1, 3], [4, 6], [5, 7]] {
-            let descending = offsets[dirs[0]] > 0;
-            let mut line = 0u64;
-            for k in 0..px - 2 {
-                let x = if descending { px - 2 - k } else { k + 1 };
-                line += 1;
-                stop.tick(line)?;
-                for j in 0..py - 2 {
-                    let y = if descending { py - 2 - j } else { j + 1 };
-                    let i = x * py + y;
-                    if grid.cells()[i] == 0 {
-                        for d in dirs {
-                            table.jumps[i][d] = table.next_value(grid.cells(), i, d);
-                        }
+            let mut visit = |i: usize| -> Result<()> {
+                visited += 1;
+                stop.tick(visited)?;
+                if cells[i] == 0 {
+                    for d in dirs {
+                        table.jumps[i][d] = table.next_value(cells, i, d);
                     }
                 }
+                Ok(())
+            };
+            if offsets[dirs[0]] > 0 {
+                inner.clone().rev().try_for_each(&mut visit)?;
+            } else {
+                inner.clone().try_for_each(&mut visit)?;
             }
         }
         table.build_s = clock.elapsed().as_secs_f64();
