@@ -97,8 +97,8 @@ def test_the_table_serves_its_own_rule_and_is_built_once():
     g = uavplan.OccupancyGrid(grid)
     assert uavplan.shortest_path(g, (0, 29), (39, 29)).algorithm == "jps"
     first = g.precompute_jumps()
-    # 16 bytes per cell of the padded grid (the grid and its blocked border).
-    assert first.bytes >= 42 * 32 * 16 and first.build_s >= 0.0
+    # 17 bytes per cell of the padded grid (the grid and its blocked border).
+    assert first.bytes >= 42 * 32 * 17 and first.build_s >= 0.0
     again = g.precompute_jumps()
     assert (again.bytes, again.build_s) == (first.bytes, first.build_s)
     assert repr(first).startswith("JumpTable(corner_cutting=False")
@@ -136,10 +136,12 @@ def test_the_table_is_never_used_for_other_cells():
     on_inflated = uavplan.shortest_path(inflated, (0, 0), (29, 0))
     want = reference_cost(inflated.to_numpy(), (0, 0), (29, 0), False)
     assert on_inflated.algorithm == "jps" and on_inflated.cost == pytest.approx(want, abs=1e-9)
-    with_radius = uavplan.shortest_path(g, (0, 0), (29, 0), radius=1.0)
-    assert with_radius.algorithm == "jps" and with_radius.found
-    assert with_radius.cost > r.cost
-    assert with_radius.cost == pytest.approx(uavplan.astar(g, (0, 0), (29, 0), radius=1.0).cost, abs=1e-9)
+    # The radius keeps the path off the border too: ends one cell inside it.
+    plain = uavplan.shortest_path(g, (2, 2), (27, 2))
+    with_radius = uavplan.shortest_path(g, (2, 2), (27, 2), radius=1.0)
+    assert with_radius.algorithm == "jps" and with_radius.found and plain.algorithm == "jps+"
+    assert with_radius.cost > plain.cost
+    assert with_radius.cost == pytest.approx(uavplan.astar(g, (2, 2), (27, 2), radius=1.0).cost, abs=1e-9)
 
 
 def test_errors_name_the_argument():

@@ -521,7 +521,7 @@ impl PyOccupancyGrid {
     ///
     /// For every free cell and each of the eight directions, the distance to the next jump
     /// point or to the wall (Harabor & Grastien, ICAPS 2014, "Improving Jump Point Search"),
-    /// 16 bytes per cell. From then on `shortest_path` on this grid, with that corner rule,
+    /// 17 bytes per cell. From then on `shortest_path` on this grid, with that corner rule,
     /// runs JPS+ on the table (its result's `algorithm` is "jps+") unless `radius` or the
     /// options leave jump-point search (costs, several goals, fewer neighbours). The grid's
     /// cells never change, so the table never goes stale: grids derived from this one
@@ -557,7 +557,7 @@ impl PyOccupancyGrid {
     /// >>> import uavplan
     /// >>> g = uavplan.OccupancyGrid(np.zeros((30, 20), dtype=bool))
     /// >>> t = g.precompute_jumps()
-    /// >>> t.corner_cutting, t.bytes >= 32 * 22 * 16
+    /// >>> t.corner_cutting, t.bytes >= 32 * 22 * 17
     /// (False, True)
     /// >>> uavplan.shortest_path(g, (0, 0), (29, 5)).algorithm
     /// 'jps+'

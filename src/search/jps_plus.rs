@@ -28,13 +28,16 @@ const LONGEST: i16 = i16::MAX;
 /// order) and direction of `DIRS`, `d > 0` if the jump from it ends at a jump point `d` moves
 /// away, `-d <= 0` if it runs into a wall after `d` legal moves. A diagonal jump ends where a
 /// straight jump along either of its components ends at a jump point (or, cutting corners, at
-/// a forced neighbour). 16 bytes per cell of the padded grid, built in four passes over it.
+/// a forced neighbour). 17 bytes per cell of the padded grid (the jumps and the free
+/// neighbours), built in four passes over it.
 #[derive(Debug, Clone)]
 pub struct JumpTable {
     corner_cutting: bool,
     stride: usize,
     offsets: [isize; 8],
     jumps: Vec<[i16; 8]>,
+    /// Per cell, its free neighbours (bit k = neighbour `DIRS[k]`), read at each expansion.
+    around: Vec<u8>,
     /// Per arrival direction (`DIRS` index, 8 = none) and set of free neighbours (bit k =
     /// neighbour `DIRS[k]`), the directions to jump in: natural and forced neighbours.
     successors: [[u8; 256]; 9],
@@ -58,6 +61,7 @@ impl JumpTable {
             stride: py,
             offsets,
             jumps: memory::filled("jump table", px * py, [0i16; 8])?,
+            around: memory::filled("jump table", px * py, 0u8)?,
             successors: successor_sets(corner_cutting),
             build_s: 0.0,
         };
@@ -73,6 +77,11 @@ impl JumpTable {
                 visited += 1;
                 stop.tick(visited)?;
                 if cells[i] == 0 {
+                    if dirs[0] == 0 {
+                        table.around[i] = (0..8).fold(0, |nb, k| {
+                            nb | u8::from(cells[(i as isize + offsets[k]) as usize] == 0) << k
+                        });
+                    }
                     for d in dirs {
                         table.jumps[i][d] = table.next_value(cells, i, d);
                     }
@@ -130,7 +139,9 @@ impl JumpTable {
 
     /// Bytes held by the table.
     pub fn bytes(&self) -> usize {
-        self.jumps.capacity() * std::mem::size_of::<[i16; 8]>() + std::mem::size_of::<Self>()
+        self.jumps.capacity() * std::mem::size_of::<[i16; 8]>()
+            + self.around.capacity()
+            + std::mem::size_of::<Self>()
     }
 
     /// Seconds the build took.
@@ -276,7 +287,7 @@ impl PartialOrd for Entry {
     }
 }
 
-/// The search memory of JPS+: a record per cell of the padded grid (16 bytes, as the table),
+/// The search memory of JPS+: a record per cell of the padded grid (16 bytes),
 /// stamped with the search number, and a binary heap. Kept with a workspace.
 #[derive(Debug, Default)]
 pub(crate) struct PlusNodes {
@@ -436,16 +447,6 @@ impl Search<'_> {
         self.push(idx, g, at)
     }
 
-    /// The set of free neighbours of cell `i` (bit k = `DIRS[k]`).
-    #[inline]
-    fn neighbourhood(&self, i: usize) -> usize {
-        let mut nb = 0;
-        for (k, &o) in self.table.offsets.iter().enumerate() {
-            nb |= usize::from(self.cells[(i as isize + o) as usize] == 0) << k;
-        }
-        nb
-    }
-
     /// A* over the jump points: the status and the expanded count.
     fn run(&mut self, budget: u64, stop: &Interrupt) -> Result<(SearchStatus, u64)> {
         let stride = self.table.stride;
@@ -467,7 +468,7 @@ impl Search<'_> {
             let dirs = if arrived == NO_DIR as usize {
                 u8::MAX
             } else {
-                self.table.successors[arrived][self.neighbourhood(here)]
+                self.table.successors[arrived][usize::from(self.table.around[here])]
             };
             if self.goal_in_sight(here, at, dirs) {
                 return Ok((SearchStatus::Found, expanded));
