@@ -149,7 +149,7 @@ class PlanResult(Result):
     message : str
         Why nothing was found: the budget, an unreachable goal, or, with a ``radius``,
         whether the radius blocked it (the goal is reachable at radius 0); empty when found.
-    algorithm : {"astar", "jps", "theta_star", "lazy_theta_star", "anya"}
+    algorithm : {"astar", "jps", "jps+", "theta_star", "lazy_theta_star", "anya"}
         The search that ran (for :func:`uavplan.shortest_path`, the one ``"auto"`` chose).
     jump_points : numpy.ndarray of int64, shape (M, d), or None
         For jump-point search, the jump points the path runs through, start and goal

@@ -276,7 +276,10 @@ def shortest_path(
         is a jump point and A* is faster), else A*; on a 2D CostGrid whose costs are all > 0
         weighted jump-point search (after JPSW, Carlson et al., AAAI 2023; exact under both
         corner rules and both models); A* on a 3D CostGrid or one with a zero cost, with a
-        ``connectivity`` below 8 (26) and with several goals. All are exact.
+        ``connectivity`` below 8 (26) and with several goals. All are exact. On an
+        :class:`OccupancyGrid` whose :meth:`~OccupancyGrid.precompute_jumps` built the table for
+        the corner rule, ``"auto"`` and ``"jps"`` in 2D run JPS+ on it (``algorithm`` of the
+        result ``"jps+"``).
     max_expansions : int, optional
         Budget of expanded nodes (for JPS: expanded jump points); reaching it gives status
         ``"budget_exhausted"``.
