@@ -95,17 +95,10 @@ def uavplan_times(grid: uavplan.OccupancyGrid, scenarios: list, repeats: int) ->
             searches.append(search)
             costs.append(r.cost)
             algorithms.add(r.algorithm)
-        starts, goals = [s.start for s in scenarios], [s.goal for s in scenarios]
-        batch = math.inf
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            uavplan.shortest_path_many(grid, starts, goals)
-            batch = min(batch, time.perf_counter() - t0)
     finally:
         gc.enable()
     return {
         "mean_s": sum(walls) / len(walls),
-        "batch_mean_s": batch / len(scenarios),
         "search_mean_s": sum(searches) / len(searches),
         "costs": costs,
         "algorithms": sorted(algorithms),
@@ -128,7 +121,6 @@ def run_map(name: str, folder: Path, exe: Path | None, repeats: int, limit: int 
         "uavplan_jps_us": online["mean_s"] * 1e6,
         "uavplan_jps_plus_us": plus["mean_s"] * 1e6,
         "uavplan_jps_plus_search_us": plus["search_mean_s"] * 1e6,
-        "uavplan_jps_plus_many_us": plus["batch_mean_s"] * 1e6,
         "uavplan_algorithms": online["algorithms"] + plus["algorithms"],
         "precompute_s": table.build_s,
         "precompute_bytes": table.bytes,
@@ -155,7 +147,6 @@ def run_map(name: str, folder: Path, exe: Path | None, repeats: int, limit: int 
                 ]
         row["ratio_jps_plus_vs_jps2_plus"] = row["uavplan_jps_plus_us"] / row["warthog_jps2_plus_us"]
         row["ratio_search_vs_jps2_plus"] = row["uavplan_jps_plus_search_us"] / row["warthog_jps2_plus_us"]
-        row["ratio_many_vs_jps2_plus"] = row["uavplan_jps_plus_many_us"] / row["warthog_jps2_plus_us"]
         row["ratio_jps_vs_jps"] = row["uavplan_jps_us"] / row["warthog_jps_us"]
     row["wrong_costs"] = wrong[:5]
     return row
@@ -163,7 +154,7 @@ def run_map(name: str, folder: Path, exe: Path | None, repeats: int, limit: int 
 
 def markdown(rows: list[dict]) -> str:
     head = (
-        "| map | scenarios | warthog jps2+ µs | uavplan jps+ µs: call, search, many | ratios | "
+        "| map | scenarios | warthog jps2+ µs | uavplan jps+ µs: call, search | ratios | "
         "warthog jps µs | uavplan jps µs | ratio | build ms | table MiB | warthog pre ms |\n"
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
     )
@@ -171,9 +162,9 @@ def markdown(rows: list[dict]) -> str:
     for r in rows:
         body += (
             f"| {r['map']} | {r['scenarios']} | {r.get('warthog_jps2_plus_us', math.nan):.1f} | "
-            f"{r['uavplan_jps_plus_us']:.1f}, {r['uavplan_jps_plus_search_us']:.1f}, "
-            f"{r['uavplan_jps_plus_many_us']:.1f} | {r.get('ratio_jps_plus_vs_jps2_plus', math.nan):.2f}, "
-            f"{r.get('ratio_search_vs_jps2_plus', math.nan):.2f}, {r.get('ratio_many_vs_jps2_plus', math.nan):.2f} | "
+            f"{r['uavplan_jps_plus_us']:.1f}, {r['uavplan_jps_plus_search_us']:.1f} | "
+            f"{r.get('ratio_jps_plus_vs_jps2_plus', math.nan):.2f}, "
+            f"{r.get('ratio_search_vs_jps2_plus', math.nan):.2f} | "
             f"{r.get('warthog_jps_us', math.nan):.1f} | "
             f"{r['uavplan_jps_us']:.1f} | {r.get('ratio_jps_vs_jps', math.nan):.2f} | "
             f"{r['precompute_s'] * 1e3:.1f} | {r['precompute_bytes'] / 2**20:.1f} | "
@@ -207,10 +198,9 @@ def main() -> int:
         "python": platform.python_version(),
         "machine": platform.machine(),
         "rayon_threads": os.environ.get("RAYON_NUM_THREADS"),
-        # Per call from Python (arguments and result object included), per query of
-        # shortest_path_many, and the search alone (PlanResult.elapsed_s), each over jps2+'s wall.
+        # Per call from Python (arguments and result object included) and the search alone
+        # (PlanResult.elapsed_s: the search and its cell path), each over jps2+'s wall.
         "game_maps_worst_ratio_call": worst("ratio_jps_plus_vs_jps2_plus"),
-        "game_maps_worst_ratio_many": worst("ratio_many_vs_jps2_plus"),
         "game_maps_worst_ratio_search": worst("ratio_search_vs_jps2_plus"),
     }
     a.out.parent.mkdir(parents=True, exist_ok=True)

@@ -536,11 +536,11 @@ impl Search<'_> {
                 }
             }
         }
-        for d in 4..8 {
+        for (d, &(dx, dy)) in DIRS.iter().enumerate().skip(4) {
             if dirs >> d & 1 == 0 {
                 continue;
             }
-            let (h, v) = (dir_of(DIRS[d].0, 0), dir_of(0, DIRS[d].1));
+            let (h, v) = (dir_of(dx, 0), dir_of(0, dy));
             let (mut i, mut p, mut total) = (here, at, 0);
             loop {
                 let k = t.jump(i, d);
