@@ -15,7 +15,9 @@ run the MovingAI rule (8-connected, no corner cutting); every cost is checked ag
 published optimum (warthog's sqrt 2 is a float, so its costs may differ by up to ~2e-5).
 
 Targets (issue 24, item 3): per query, uavplan's online JPS at or below warthog ``jps``; with
-``OccupancyGrid.precompute_jumps()`` (where the build has it), at or below ``jps2+``.
+``OccupancyGrid.precompute_jumps()`` (where the build has it), at or below ``jps2+``: after the
+online queries the same grid builds its JPS+ table (build time and bytes recorded beside warthog's
+preprocessing) and runs every query again (``algorithm`` "jps+").
 
 Maps: the six of the anchor's run (Milan_1_1024, brc202d, AcrosstheCape, 8room_000, maze512-1-0,
 random512-40-0) and the rest of the test suite's MovingAI sample (tests/test_movingai.py), every
@@ -167,6 +169,32 @@ def summary_line(row: dict, algs: tuple[str, ...]) -> str:
     return "| " + " | ".join(cells) + " |"
 
 
+def plus_line(row: dict) -> str:
+    """uavplan with precompute_jumps against warthog jps2+ (call and search time, expansions,
+    preprocessing)."""
+    u, w = row["uavplan_jps_plus"], row["warthog"]["jps2+"]
+    ww = mean(w["wall_us"])
+    cells = [
+        row["map"],
+        f"{ww:.1f}",
+        f"{mean(u['wall_us']):.1f}",
+        f"{mean(u['search_us']):.1f}",
+        f"{mean(u['wall_us']) / ww:.2f} / {mean(u['search_us']) / ww:.2f}",
+        f"{mean(u['expanded']):.0f} / {mean(w['expanded']):.0f}",
+        f"{u['build_ms']:.1f} / {w['preprocess_ms']:.1f}",
+        f"{u['bytes'] / 2**20:.1f}",
+        str(u["wrong_costs"]),
+    ]
+    return "| " + " | ".join(cells) + " |"
+
+
+PLUS_HEADER = (
+    "| map | warthog jps2+ µs | uavplan jps+ µs (call) | uavplan jps+ µs (search) | "
+    "uavplan jps+ / jps2+ (call / search) | expanded uavplan / jps2+ | build ms uavplan / warthog | "
+    "table MiB | wrong costs |\n|" + "---|" * 9
+)
+
+
 def header(algs: tuple[str, ...]) -> str:
     cols = ["map", "queries"] + [f"warthog {a} µs" for a in algs] + ["uavplan µs (call)", "uavplan µs (search)"]
     cols += [f"uavplan / {a} (call / search)" for a in algs]
@@ -203,6 +231,8 @@ def main() -> int:
     algs = WARTHOG_ALGORITHMS + (("jps+", "astar") if args.all else ())
     out = Path(args.out) if args.out else RESULTS / f"warthog{'-quick' if args.quick else ''}.json"
     rows = []
+    # With precompute_jumps (where the build has it), each map runs again on its JPS+ table.
+    plus = "jps2+" in algs and hasattr(uavplan.OccupancyGrid, "precompute_jumps")
     print(header(algs), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for stem in maps:
@@ -213,6 +243,10 @@ def main() -> int:
                 row["warthog"][a] = run_warthog(exe, a, map_path, scen, args.repeat, Path(tmp))
             grid = uavplan.OccupancyGrid(load_movingai(map_path))
             row["uavplan"] = run_uavplan(grid, scen, args.repeat)
+            if plus:
+                table = grid.precompute_jumps()
+                row["uavplan_jps_plus"] = run_uavplan(grid, scen, args.repeat)
+                row["uavplan_jps_plus"].update(build_ms=table.build_s * 1e3, bytes=table.bytes)
             rows.append(row)
             print(summary_line(row, algs), flush=True)
     totals = {
@@ -231,6 +265,10 @@ def main() -> int:
         "warthog": str(anchor),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
+    if plus:
+        totals["jps+ / jps2+"] = sum(sum(r["uavplan_jps_plus"]["wall_us"]) for r in rows) / sum(
+            sum(r["warthog"]["jps2+"]["wall_us"]) for r in rows
+        )
     out.write_text(json.dumps({"meta": meta, "rows": rows, "total_ratio_call": totals}, indent=1))
     md = [
         f"# uavplan against warthog{' (quick)' if args.quick else ''}",
@@ -251,6 +289,15 @@ def main() -> int:
         + ".",
         "",
     ]
+    if plus:
+        md[-3:-3] = [
+            "",
+            "With `OccupancyGrid.precompute_jumps()` (JPS+; the same queries on the same grid, "
+            "after the online ones), against warthog's `jps2+`:",
+            "",
+            PLUS_HEADER,
+            *(plus_line(r) for r in rows),
+        ]
     out.with_suffix(".md").write_text("\n".join(md))
     print("\n".join(md[-3:]))
     return 0

@@ -8,6 +8,7 @@ from typing_extensions import TypeAlias
 
 __all__ = [
     "CostGrid",
+    "JumpTable",
     "OccupancyGrid",
     "aco",
     "anya",
