@@ -43,3 +43,28 @@ fn blocked_at_random(rng: &mut crate::rng::Rng, shape: &[usize], percent: u64) -
     let flags: Vec<bool> = (0..n).map(|_| rng.next_u64() % 100 < percent).collect();
     OccupancyGrid::from_blocked(shape, flags).expect("flags match the shape")
 }
+
+/// Whether `path` is a walk of legal 2D moves over free cells (under the corner rule `cc`), and
+/// its octile cost: the check of the 2D jump-point searches' property tests.
+pub(crate) fn walk_cost(grid: &OccupancyGrid, path: &[[usize; 3]], cc: bool) -> Option<f64> {
+    let free = |x: i64, y: i64| !grid.is_blocked([x, y, 0]);
+    let mut cost = 0.0;
+    for w in path.windows(2) {
+        let (a, b) = (w[0].map(|v| v as i64), w[1].map(|v| v as i64));
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let legal = dx.abs() <= 1
+            && dy.abs() <= 1
+            && (dx, dy) != (0, 0)
+            && free(b[0], b[1])
+            && (cc || (free(a[0] + dx, a[1]) && free(a[0], a[1] + dy)));
+        if !legal {
+            return None;
+        }
+        cost += if dx != 0 && dy != 0 {
+            std::f64::consts::SQRT_2
+        } else {
+            1.0
+        };
+    }
+    Some(cost)
+}

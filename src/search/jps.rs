@@ -645,29 +645,9 @@ pub(super) fn cells_between(jumps: &[[usize; 3]]) -> Result<Vec<[usize; 3]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::test_grids::random_grid;
+    use crate::grid::test_grids::{random_grid, walk_cost};
     use crate::search::{astar, SearchOptions};
     use proptest::prelude::*;
-
-    /// Whether `path` is a walk of legal moves over free cells, and its cost.
-    fn walk_cost(grid: &OccupancyGrid, path: &[[usize; 3]], cc: bool) -> Option<f64> {
-        let free = |x: i64, y: i64| !grid.is_blocked([x, y, 0]);
-        let mut cost = 0.0;
-        for w in path.windows(2) {
-            let (a, b) = (w[0].map(|v| v as i64), w[1].map(|v| v as i64));
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let legal = dx.abs() <= 1
-                && dy.abs() <= 1
-                && (dx, dy) != (0, 0)
-                && free(b[0], b[1])
-                && (cc || (free(a[0] + dx, a[1]) && free(a[0], a[1] + dy)));
-            if !legal {
-                return None;
-            }
-            cost += if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
-        }
-        Some(cost)
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
