@@ -70,36 +70,43 @@ impl JumpTable {
         // north, north-east, south-east), ascending for the others. Straight jumps come first:
         // diagonal ones read them. The border is blocked, so it is skipped with the obstacles.
         let cells = grid.cells();
-        let inner = py + 1..cells.len() - py - 1;
-        let mut visited = 0u64;
-        for dirs in [[0, 2], [1, 3], [4, 6], [5, 7]] {
-            let mut visit = |i: usize| -> Result<()> {
-                visited += 1;
-                stop.tick(visited)?;
-                if cells[i] == 0 {
-                    if dirs[0] == 0 {
-                        table.around[i] = (0..8).fold(0, |nb, k| {
-                            nb | u8::from(cells[(i as isize + offsets[k]) as usize] == 0) << k
-                        });
-                    }
-                    for d in dirs {
-                        table.jumps[i][d] = table.next_value(cells, i, d);
-                    }
-                }
-                Ok(())
-            };
-            if offsets[dirs[0]] > 0 {
-                inner.clone().rev().try_for_each(&mut visit)?;
-            } else {
-                inner.clone().try_for_each(&mut visit)?;
-            }
-        }
+        table.pass::<0, 2>(cells, stop)?;
+        table.pass::<1, 3>(cells, stop)?;
+        table.pass::<4, 6>(cells, stop)?;
+        table.pass::<5, 7>(cells, stop)?;
         table.build_s = clock.elapsed().as_secs_f64();
         Ok(table)
     }
 
+    /// Fills the entries of directions `A` and `B` (whose offsets have one sign) of every free
+    /// cell, and with east its free neighbours.
+    fn pass<const A: usize, const B: usize>(
+        &mut self,
+        cells: &[u8],
+        stop: &Interrupt,
+    ) -> Result<()> {
+        let (first, last) = (self.stride + 1, cells.len() - self.stride - 2);
+        let descending = self.offsets[A] > 0;
+        for k in 0..=last - first {
+            let i = if descending { last - k } else { first + k };
+            stop.tick(k as u64)?;
+            if cells[i] != 0 {
+                continue;
+            }
+            if A == 0 {
+                self.around[i] = (0..8).fold(0, |nb, k| {
+                    nb | u8::from(cells[(i as isize + self.offsets[k]) as usize] == 0) << k
+                });
+            }
+            let (a, b) = (self.next_value(cells, i, A), self.next_value(cells, i, B));
+            let entry = &mut self.jumps[i];
+            (entry[A], entry[B]) = (a, b);
+        }
+        Ok(())
+    }
+
     /// The entry of free cell `i` in direction `d`, from that of the next cell.
-    #[inline]
+    #[inline(always)]
     fn next_value(&self, cells: &[u8], i: usize, d: usize) -> i16 {
         let free = |j: isize| cells[j as usize] == 0;
         let o = &self.offsets;
