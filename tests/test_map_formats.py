@@ -18,17 +18,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from uavplan import astar
+from uavplan import astar, data
 from uavplan.geo import MapFrame
 from uavplan.maps import (
     load_dem,
     load_octomap,
     load_ros_map,
     movingai_dir,
+    movingai_dir_searched,
     terrain_from_heights,
 )
 
-NOTEBOOK_DATA = Path(__file__).resolve().parents[1] / "notebooks" / "data"
 
 
 @pytest.fixture(scope="session")
@@ -37,7 +37,8 @@ def shared_maps() -> Path:
     found = movingai_dir()
     directory = None if found is None else found.parent
     if directory is None or not ((directory / "ros").is_dir() and (directory / "octomap").is_dir()):
-        message = f"shared maps (ros/, octomap/) not found beside the MovingAI maps (looked at {directory})"
+        beside = "" if directory is None else f" in {directory}"
+        message = f"shared maps (ros/, octomap/) not found beside the MovingAI maps{beside}: {movingai_dir_searched()}"
         if os.environ.get("UAVPLAN_REQUIRE_MAPS") == "1":
             pytest.fail(message)
         pytest.skip(message)
@@ -150,7 +151,7 @@ def test_the_nav2_maps(shared_maps, name, shape, origin, occupied, unknown, free
     # The flip: the image's first row is the largest y.
     top_row = np.asarray(Image.open(shared_maps / "ros" / f"{name}.pgm"))[0]
     np.testing.assert_array_equal(m.occupancy[:, -1] == 100, top_row == 0)
-    copy = NOTEBOOK_DATA / "ros" / f"{name}.pgm"
+    copy = data.path(f"{name}.pgm")
     assert _digest(copy) == _digest(shared_maps / "ros" / f"{name}.pgm")
 
 
@@ -245,7 +246,7 @@ def test_the_octomap_sample(shared_maps):
         node = tree.search(centre)
         expected = 0 if node is None else 2 if tree.isNodeOccupied(node) else 1
         assert m.state[tuple(index)] == expected, index
-    assert _digest(NOTEBOOK_DATA / "octomap" / "geb079.bt") == _digest(path)
+    assert _digest(data.path("geb079.bt")) == _digest(path)
 
 
 # --- Elevation ------------------------------------------------------------------------------
