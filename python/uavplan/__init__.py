@@ -10,7 +10,7 @@ asked for: matplotlib is an extra), and :mod:`uavplan.data` the sample maps the 
 and :mod:`uavplan.maps.terrain` (docs/changelog.md says why).
 """
 from . import baselines, costs, data, experiments, maps, methods, metrics, postprocess, search
-from ._core import CostGrid, OccupancyGrid
+from ._core import CostGrid, JumpTable, OccupancyGrid
 from .result import PlanResult, Status
 from .search import (
     ALGORITHMS,
@@ -30,6 +30,7 @@ __all__ = [
     "ALGORITHMS",
     "CostGrid",
     "HEURISTICS",
+    "JumpTable",
     "OccupancyGrid",
     "PlanResult",
     "Status",

@@ -8,6 +8,7 @@ from typing_extensions import TypeAlias
 
 __all__ = [
     "CostGrid",
+    "JumpTable",
     "OccupancyGrid",
     "aco",
     "anya",
@@ -64,6 +65,20 @@ class OccupancyGrid:
     def __array__(self, dtype: Any = None, copy: Optional[bool] = None) -> np.ndarray: ...
     def inflate(self, radius: float) -> OccupancyGrid: ...
     def with_heights(self, min_agl: Optional[float] = None, ceiling: Optional[float] = None) -> OccupancyGrid: ...
+    def precompute_jumps(self, *, corner_cutting: bool = False) -> JumpTable: ...
+
+@final
+class JumpTable:
+    """The JPS+ jump table ``OccupancyGrid.precompute_jumps`` built for one corner rule: the rule,
+    the build time in seconds and the bytes held. The full docstring is the compiled class's
+    (src/py/grid.rs)."""
+
+    @property
+    def corner_cutting(self) -> bool: ...
+    @property
+    def build_s(self) -> float: ...
+    @property
+    def bytes(self) -> int: ...
 
 @final
 class CostGrid:

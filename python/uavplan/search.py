@@ -282,7 +282,9 @@ def shortest_path(
         building them costs (one expansion per 64 cells) and answers with it when that is enough
         (``algorithm == "astar"``), so a short query on a huge grid costs what it explores; a
         longer one builds the tables (kept with an :class:`OccupancyGrid`) and runs JPS. All are
-        exact.
+        exact. On an :class:`OccupancyGrid` whose :meth:`~OccupancyGrid.precompute_jumps` built
+        the table for the corner rule, ``"auto"`` and ``"jps"`` in 2D run JPS+ on it
+        (``algorithm`` of the result ``"jps+"``).
     max_expansions : int, optional
         Budget of expanded nodes (for JPS: expanded jump points); reaching it gives status
         ``"budget_exhausted"``.
