@@ -5,6 +5,8 @@
 //! collides with a blocked cell when it meets the closed square, so grazing an edge or corner
 //! counts; with corner cutting only entering the open interior counts. A grid path is valid under
 //! the MovingAI rule exactly when each of its steps passes the closed test.
+use super::bit_rows::{BitLines, BitTables};
+use super::obstacle_count::ObstacleCounts;
 use super::occupancy::out_of_bounds;
 use super::OccupancyGrid;
 use crate::error::Result;
@@ -91,6 +93,215 @@ pub fn for_each_touched_cell<F: FnMut([i64; 3]) -> bool>(
     true
 }
 
+/// Line of sight between cell centres read from the grid's bit tables, with exactly
+/// `line_of_sight`'s rule (closed squares without corner cutting, open interiors with it): the
+/// segment's cells are, along its major axis, one run per line of the other axes, found in
+/// integer arithmetic and tested a 64-cell word at a time. In 2D the summed-area table of
+/// obstacles first clears whole groups of lines in O(1) (a box holding no obstacle), so a long
+/// segment through open space costs a few look-ups rather than a scan. Theta*'s test.
+#[derive(Debug, Clone, Copy)]
+pub struct CentreSight<'a> {
+    tables: &'a BitTables,
+    counts: Option<&'a ObstacleCounts>,
+    padded: [usize; 3],
+    pad: [usize; 3],
+    closed: bool,
+}
+
+/// Groups of at most this many lines are scanned rather than split further (2D).
+const LEAF_LINES: i64 = 8;
+
+impl<'a> CentreSight<'a> {
+    /// The test on `grid` under the corner rule; builds (once, kept with the grid) its bit
+    /// tables and, in 2D, its obstacle counts.
+    pub fn new(grid: &'a OccupancyGrid, corner_cutting: bool) -> Result<Self> {
+        Ok(Self {
+            tables: grid.bit_tables()?,
+            counts: grid.obstacle_counts()?,
+            padded: grid.padded_dims(),
+            pad: grid.pad(),
+            closed: !corner_cutting,
+        })
+    }
+
+    /// Whether the segment between the centres of the cells at padded coordinates `a` and `b`
+    /// (inside the grid) touches no blocked cell: `line_of_sight` on those centres.
+    pub fn clear(&self, a: [u32; 3], b: [u32; 3]) -> bool {
+        let seg = Segment::new(a, b, self.closed);
+        if seg.major == 0 {
+            return self.run_free(&seg, 0, 0, 0, 0);
+        }
+        if self.counts.is_some() {
+            return self.clear_lines(&seg, 0, seg.e[0]);
+        }
+        // From b's end: a shortcut from an expanded node's parent fails near the new node.
+        for k1 in (0..=seg.e[0]).rev() {
+            let (lo, hi) = seg.k2_span(k1);
+            for k2 in lo..=hi {
+                if let Some((first, last)) = seg.run(k1, k2) {
+                    if !self.run_free(&seg, k1, k2, first, last) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    /// 2D: lines `p..=q` of the minor axis are free; a group whose bounding box holds no
+    /// obstacle is free at once, a small one is scanned, a larger one is split.
+    fn clear_lines(&self, seg: &Segment, p: i64, q: i64) -> bool {
+        let (Some(counts), Some((first, _)), Some((_, last))) =
+            (self.counts, seg.run(p, 0), seg.run(q, 0))
+        else {
+            return false;
+        };
+        let corner = |k: i64, i: i64| -> [usize; 2] {
+            let mut c = [0usize; 3];
+            c[seg.axes[0]] = seg.at(0, i);
+            c[seg.axes[1]] = seg.at(1, k);
+            [c[0] - self.pad[0], c[1] - self.pad[1]]
+        };
+        if counts.count(corner(p, first), corner(q, last)) == 0 {
+            return true;
+        }
+        if q - p < LEAF_LINES {
+            return (p..=q).rev().all(|k| {
+                seg.run(k, 0)
+                    .is_some_and(|(f, l)| self.run_free(seg, k, 0, f, l))
+            });
+        }
+        let mid = p + (q - p) / 2;
+        self.clear_lines(seg, mid + 1, q) && self.clear_lines(seg, p, mid)
+    }
+
+    /// Whether cells `first..=last` (major offsets) of line (`k1`, `k2`) are all free.
+    fn run_free(&self, seg: &Segment, k1: i64, k2: i64, first: i64, last: i64) -> bool {
+        let [m, u, v] = seg.axes;
+        let mut c = [0usize; 3];
+        c[u] = seg.at(1, k1);
+        c[v] = seg.at(2, k2);
+        let (x, y) = (seg.at(0, first), seg.at(0, last));
+        let (lo, hi) = (x.min(y), x.max(y));
+        let [_, py, pz] = self.padded;
+        let (lines, line): (&BitLines, usize) = match m {
+            0 => (&self.tables.rows, c[1] * pz + c[2]),
+            1 => (&self.tables.columns, c[0] * pz + c[2]),
+            _ => (&self.tables.stacks, c[0] * py + c[1]),
+        };
+        run_free(lines, line, lo, hi)
+    }
+}
+
+/// Whether cells `lo..=hi` of a bit line are all free, a 64-cell window at a time.
+#[inline]
+fn run_free(lines: &BitLines, line: usize, lo: usize, hi: usize) -> bool {
+    let mut base = lo;
+    loop {
+        let w = lines.window(line, base as isize);
+        let n = hi - base + 1;
+        if n <= 64 {
+            let mask = u64::MAX >> (64 - n);
+            return w & mask == mask;
+        }
+        if w != u64::MAX {
+            return false;
+        }
+        base += 64;
+    }
+}
+
+/// A segment between cell centres in integer arithmetic. The axes are ordered major first
+/// (`axes[0]`, the longest extent `major`), then the minor ones with extents `e[0]`, `e[1]`;
+/// cells are counted as offsets from `a` along each axis towards `b`. Positions along the major
+/// axis are scaled by `2 E1 E2` (E = max(e, 1)), which makes every cell and slab boundary an
+/// integer: a minor line k spans major positions `major (2k -+ 1) E_other`, a major cell i
+/// spans `(2i -+ 1) E1 E2`.
+struct Segment {
+    a: [i64; 3],
+    sign: [i64; 3],
+    axes: [usize; 3],
+    major: i64,
+    e: [i64; 2],
+    /// E2 and E1: the factor of each minor axis's slab bounds.
+    factor: [i64; 2],
+    half: i64,
+    closed: bool,
+}
+
+impl Segment {
+    fn new(a: [u32; 3], b: [u32; 3], closed: bool) -> Self {
+        let d: [i64; 3] = std::array::from_fn(|k| i64::from(b[k]) - i64::from(a[k]));
+        let m = (0..3).max_by_key(|&k| (d[k].abs(), 3 - k)).unwrap_or(0);
+        let (u, v) = match m {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        };
+        let e = [d[u].abs(), d[v].abs()];
+        let big = [e[0].max(1), e[1].max(1)];
+        Self {
+            a: a.map(i64::from),
+            sign: d.map(|x| if x < 0 { -1 } else { 1 }),
+            axes: [m, u, v],
+            major: d[m].abs(),
+            e,
+            factor: [big[1], big[0]],
+            half: big[0] * big[1],
+            closed,
+        }
+    }
+
+    /// The padded coordinate along `axes[which]` of offset `off`.
+    #[inline]
+    fn at(&self, which: usize, off: i64) -> usize {
+        let k = self.axes[which];
+        (self.a[k] + self.sign[k] * off) as usize
+    }
+
+    /// Scaled major positions of minor line `k` of minor axis `which` (unbounded when that
+    /// axis has no extent: its only line, 0, holds the whole segment).
+    #[inline]
+    fn slab(&self, which: usize, k: i64) -> (i64, i64) {
+        if self.e[which] == 0 {
+            (i64::MIN / 4, i64::MAX / 4)
+        } else {
+            let f = self.major * self.factor[which];
+            ((2 * k - 1) * f, (2 * k + 1) * f)
+        }
+    }
+
+    /// The lines of the second minor axis that line `k1` of the first can meet (a superset).
+    fn k2_span(&self, k1: i64) -> (i64, i64) {
+        if self.e[1] == 0 {
+            return (0, 0);
+        }
+        let (lo, hi) = self.slab(0, k1);
+        let (lo, hi) = (lo.max(0), hi.min(self.major * 2 * self.half));
+        let m = self.major * self.factor[1];
+        let first = -(m - lo).div_euclid(2 * m);
+        let last = (hi + m).div_euclid(2 * m);
+        (first.max(0), last.min(self.e[1]))
+    }
+
+    /// The major offsets of the cells of line (`k1`, `k2`) the segment touches, if any.
+    #[inline]
+    fn run(&self, k1: i64, k2: i64) -> Option<(i64, i64)> {
+        let (l1, h1) = self.slab(0, k1);
+        let (l2, h2) = self.slab(1, k2);
+        let lo = l1.max(l2).max(0);
+        let hi = h1.min(h2).min(self.major * 2 * self.half);
+        let (l, h) = (2 * self.half, self.half);
+        if self.closed {
+            // Cell i's closed span meets [lo, hi].
+            (lo <= hi).then(|| (-(h - lo).div_euclid(l), (hi + h).div_euclid(l)))
+        } else {
+            // Cell i's open span meets the open part of [lo, hi], which has positive length.
+            (lo < hi).then(|| ((lo - h).div_euclid(l) + 1, -(-(hi + h)).div_euclid(l) - 1))
+        }
+    }
+}
+
 fn ordered(a: f64, b: f64) -> (f64, f64) {
     if a <= b {
         (a, b)
@@ -153,7 +364,8 @@ fn touches(pa: &Vector3<f64>, d: &Vector3<f64>, c: [i64; 3], closed: bool, plana
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::test_grids::grid2;
+    use crate::grid::test_grids::{grid2, random_grid};
+    use proptest::prelude::*;
 
     #[test]
     fn diagonal_grazing_a_corner_depends_on_the_rule() {
@@ -200,6 +412,67 @@ mod tests {
             true
         });
         assert_eq!(m, 2);
+    }
+
+    /// The bit-table test on cell centres against the exact test (`line_of_sight`, cell by
+    /// cell), on random grids wider than a word, both corner rules, 2D and 3D: random pairs of
+    /// cells, and segments along small integer directions (which cross cell corners and run
+    /// along edges, where the two rules differ).
+    fn centre_sight_agrees(shape: &[usize], percent: u64, seed: u64, corner_cutting: bool) {
+        let grid = random_grid(shape, percent, seed);
+        let sight = CentreSight::new(&grid, corner_cutting).unwrap();
+        let dims = grid.dims();
+        let pad = grid.pad();
+        let mut rng = crate::rng::Rng::new(seed ^ 0x5eed);
+        let cell = |rng: &mut crate::rng::Rng| -> [i64; 3] {
+            std::array::from_fn(|k| (rng.next_u64() % dims[k] as u64) as i64)
+        };
+        for i in 0..200 {
+            let a = cell(&mut rng);
+            let b = if i % 2 == 0 {
+                cell(&mut rng)
+            } else {
+                let step: [i64; 3] = std::array::from_fn(|k| {
+                    if dims[k] == 1 {
+                        0
+                    } else {
+                        (rng.next_u64() % 7) as i64 - 3
+                    }
+                });
+                let n = 1 + (rng.next_u64() % 40) as i64;
+                std::array::from_fn(|k| (a[k] + n * step[k]).clamp(0, dims[k] as i64 - 1))
+            };
+            let padded = |c: [i64; 3]| std::array::from_fn(|k| (c[k] + pad[k] as i64) as u32);
+            let centre = |c: [i64; 3]| c.map(|v| v as f64);
+            assert_eq!(
+                sight.clear(padded(a), padded(b)),
+                line_of_sight(&grid, centre(a), centre(b), corner_cutting),
+                "{shape:?} {percent}% seed {seed} cc {corner_cutting}: {a:?} -> {b:?}"
+            );
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+        #[test]
+        fn centre_sight_equals_the_exact_test(
+            three in any::<bool>(),
+            seed in any::<u64>(),
+            percent in prop_oneof![Just(0u64), 1u64..4, 4u64..45],
+            corner_cutting in any::<bool>(),
+            sides in (1usize..90, 1usize..90, 1usize..12),
+        ) {
+            let shape: Vec<usize> = if three {
+                // Each axis in turn the long one, so every bit table is read across words.
+                let mut s = vec![sides.0.min(12), sides.1, sides.2];
+                s.rotate_left((seed % 3) as usize);
+                s
+            } else {
+                vec![sides.0 * 2, sides.1]
+            };
+            centre_sight_agrees(&shape, percent, seed, corner_cutting);
+        }
     }
 
     #[test]

@@ -8,8 +8,9 @@
 //! that polyline and h the Euclidean distance to the goal. Theta* tests the shortcut when it
 //! generates a node ("path 2" of its `ComputeCost`); Lazy Theta* assumes it and tests it once,
 //! when the node is expanded (`SetVertex`), repairing the parent from the node's closed
-//! neighbours if it fails. Segments are tested with the exact `line_of_sight` under the same
-//! corner rule, or with a radius, on the exact segment clearance while the nodes live on the
+//! neighbours if it fails. Segments are tested with the exact `line_of_sight` rule under the
+//! same corner rule, read from the bit tables (`CentreSight`: word scans, and in 2D obstacle
+//! counts that clear open space in O(1)), or with a radius, on the exact segment clearance while the nodes live on the
 //! exact inflation (`search::radius`).
 //!
 //! Choices where the papers leave room (docs/interpretation.md, "Theta*"):
@@ -31,6 +32,7 @@ use super::status::SearchStatus;
 use super::workspace::{PagedNodes, Workspace, PATH};
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
+use crate::grid::line_of_sight::CentreSight;
 use crate::grid::OccupancyGrid;
 use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
@@ -90,10 +92,16 @@ pub fn theta_star(
     let s = planning.free_cell("start", start)?;
     let g = planning.free_cell("goal", goal)?;
     let mv = moves(planning, options.corner_cutting);
+    let test = SegmentTest::new(options.radius, options.corner_cutting)?;
+    let sight = match test {
+        SegmentTest::LineOfSight { corner_cutting } => Some(CentreSight::new(grid, corner_cutting)?),
+        SegmentTest::Radius(_) => None,
+    };
     let query = Query {
         planning,
         grid,
-        test: SegmentTest::new(options.radius, options.corner_cutting)?,
+        test,
+        sight,
         start: s,
         goal: g,
         moves: &mv,
@@ -114,6 +122,8 @@ struct Query<'a> {
     planning: &'a OccupancyGrid,
     grid: &'a OccupancyGrid,
     test: SegmentTest,
+    /// The bit-table test between cell centres, standing for `test` when the radius is 0.
+    sight: Option<CentreSight<'a>>,
     start: [usize; 3],
     goal: [usize; 3],
     moves: &'a MoveSet,
@@ -168,8 +178,10 @@ fn run(
     let to_padded = |p: [usize; 3]| -> [u32; 3] { std::array::from_fn(|k| (p[k] + pad[k]) as u32) };
     let to_cell =
         |q: [u32; 3]| -> [f64; 3] { std::array::from_fn(|k| f64::from(q[k]) - pad[k] as f64) };
-    let free =
-        |a: [u32; 3], b: [u32; 3]| query.test.passes(query.grid, to_cell(a), to_cell(b), 0.0);
+    let free = |a: [u32; 3], b: [u32; 3]| match &query.sight {
+        Some(sight) => sight.clear(a, b),
+        None => query.test.passes(query.grid, to_cell(a), to_cell(b), 0.0),
+    };
     let (sq, gq) = (to_padded(query.start), to_padded(query.goal));
     let cells = planning.cells();
     let mut links = Links {
