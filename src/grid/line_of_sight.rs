@@ -6,7 +6,7 @@
 //! counts; with corner cutting only entering the open interior counts. A grid path is valid under
 //! the MovingAI rule exactly when each of its steps passes the closed test.
 use super::bit_rows::{BitLines, BitTables};
-use super::obstacle_count::ObstacleCounts;
+use super::obstacle_count::{BrickCounts, ObstacleCounts};
 use super::occupancy::out_of_bounds;
 use super::OccupancyGrid;
 use crate::error::Result;
@@ -96,28 +96,40 @@ pub fn for_each_touched_cell<F: FnMut([i64; 3]) -> bool>(
 /// Line of sight between cell centres read from the grid's bit tables, with exactly
 /// `line_of_sight`'s rule (closed squares without corner cutting, open interiors with it): the
 /// segment's cells are, along its major axis, one run per line of the other axes, found in
-/// integer arithmetic and tested a 64-cell word at a time. In 2D the summed-area table of
-/// obstacles first clears whole groups of lines in O(1) (a box holding no obstacle), so a long
-/// segment through open space costs a few look-ups rather than a scan. Theta*'s test.
+/// integer arithmetic and tested a 64-cell word at a time. Obstacle counts first clear whole
+/// groups of lines at once (a box holding no obstacle: the summed-area table in 2D, counts over
+/// 4x4x4 bricks in 3D), so a long segment through open space costs a few look-ups rather than a
+/// scan. Theta*'s test.
 #[derive(Debug, Clone, Copy)]
 pub struct CentreSight<'a> {
     tables: &'a BitTables,
-    counts: Option<&'a ObstacleCounts>,
+    boxes: Boxes<'a>,
     padded: [usize; 3],
     pad: [usize; 3],
     closed: bool,
 }
 
-/// Groups of at most this many lines are scanned rather than split further (2D).
+/// Which obstacle counts tell a box free.
+#[derive(Debug, Clone, Copy)]
+enum Boxes<'a> {
+    Cells(&'a ObstacleCounts),
+    Bricks(&'a BrickCounts),
+}
+
+/// Groups of at most this many lines are scanned rather than split further.
 const LEAF_LINES: i64 = 8;
 
 impl<'a> CentreSight<'a> {
     /// The test on `grid` under the corner rule; builds (once, kept with the grid) its bit
-    /// tables and, in 2D, its obstacle counts.
+    /// tables and its obstacle counts.
     pub fn new(grid: &'a OccupancyGrid, corner_cutting: bool) -> Result<Self> {
+        let boxes = match grid.obstacle_counts()? {
+            Some(c) => Boxes::Cells(c),
+            None => Boxes::Bricks(grid.brick_counts()?),
+        };
         Ok(Self {
             tables: grid.bit_tables()?,
-            counts: grid.obstacle_counts()?,
+            boxes,
             padded: grid.padded_dims(),
             pad: grid.pad(),
             closed: !corner_cutting,
@@ -131,60 +143,58 @@ impl<'a> CentreSight<'a> {
         if seg.major == 0 {
             return self.run_free(&seg, 0, 0, 0, 0);
         }
-        if self.counts.is_some() {
-            return self.clear_lines(&seg, 0, seg.e[0]);
-        }
-        // From b's end: a shortcut from an expanded node's parent fails near the new node.
-        for k1 in (0..=seg.e[0]).rev() {
-            let (lo, hi) = seg.k2_span(k1);
-            for k2 in lo..=hi {
-                if let Some((first, last)) = seg.run(k1, k2) {
-                    if !self.run_free(&seg, k1, k2, first, last) {
-                        return false;
-                    }
-                }
-            }
-        }
-        true
+        self.clear_lines(&seg, 0, seg.e[0])
     }
 
-    /// 2D: lines `p..=q` of the minor axis are free; a group whose bounding box holds no
-    /// obstacle is free at once, a small one is scanned, a larger one is split.
+    /// Lines `p..=q` of the first minor axis are free: a group whose bounding box holds no
+    /// obstacle at once, a small one by scanning its runs (from b's end: a shortcut from an
+    /// expanded node's parent fails near the new node), a larger one split in two.
     fn clear_lines(&self, seg: &Segment, p: i64, q: i64) -> bool {
-        let (Some(counts), Some((first, _)), Some((_, last))) =
-            (self.counts, seg.run(p, 0), seg.run(q, 0))
-        else {
-            return false;
+        let (first, last) = seg.major_span(p, q);
+        let (k2_lo, k2_hi) = (seg.k2_span(p).0, seg.k2_span(q).1);
+        let lo = self.cell(seg, first, p, k2_lo);
+        let hi = self.cell(seg, last, q, k2_hi);
+        let (lo, hi) = (
+            std::array::from_fn(|k| lo[k].min(hi[k]) - self.pad[k]),
+            std::array::from_fn(|k| lo[k].max(hi[k]) - self.pad[k]),
+        );
+        let empty = match self.boxes {
+            Boxes::Cells(c) => c.count([lo[0], lo[1]], [hi[0], hi[1]]) == 0,
+            Boxes::Bricks(b) => b.empty(lo, hi),
         };
-        let corner = |k: i64, i: i64| -> [usize; 2] {
-            let mut c = [0usize; 3];
-            c[seg.axes[0]] = seg.at(0, i);
-            c[seg.axes[1]] = seg.at(1, k);
-            [c[0] - self.pad[0], c[1] - self.pad[1]]
-        };
-        if counts.count(corner(p, first), corner(q, last)) == 0 {
+        if empty {
             return true;
         }
         if q - p < LEAF_LINES {
-            return (p..=q).rev().all(|k| {
-                seg.run(k, 0)
-                    .is_some_and(|(f, l)| self.run_free(seg, k, 0, f, l))
+            return (p..=q).rev().all(|k1| {
+                let (lo, hi) = seg.k2_span(k1);
+                (lo..=hi).all(|k2| {
+                    seg.run(k1, k2)
+                        .is_none_or(|(f, l)| self.run_free(seg, k1, k2, f, l))
+                })
             });
         }
         let mid = p + (q - p) / 2;
         self.clear_lines(seg, mid + 1, q) && self.clear_lines(seg, p, mid)
     }
 
+    /// Padded coordinates of major offset `i` on line (`k1`, `k2`).
+    #[inline]
+    fn cell(&self, seg: &Segment, i: i64, k1: i64, k2: i64) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        c[seg.axes[0]] = seg.at(0, i);
+        c[seg.axes[1]] = seg.at(1, k1);
+        c[seg.axes[2]] = seg.at(2, k2);
+        c
+    }
+
     /// Whether cells `first..=last` (major offsets) of line (`k1`, `k2`) are all free.
     fn run_free(&self, seg: &Segment, k1: i64, k2: i64, first: i64, last: i64) -> bool {
-        let [m, u, v] = seg.axes;
-        let mut c = [0usize; 3];
-        c[u] = seg.at(1, k1);
-        c[v] = seg.at(2, k2);
-        let (x, y) = (seg.at(0, first), seg.at(0, last));
+        let c = self.cell(seg, first, k1, k2);
+        let (x, y) = (c[seg.axes[0]], seg.at(0, last));
         let (lo, hi) = (x.min(y), x.max(y));
         let [_, py, pz] = self.padded;
-        let (lines, line): (&BitLines, usize) = match m {
+        let (lines, line): (&BitLines, usize) = match seg.axes[0] {
             0 => (&self.tables.rows, c[1] * pz + c[2]),
             1 => (&self.tables.columns, c[0] * pz + c[2]),
             _ => (&self.tables.stacks, c[0] * py + c[1]),
@@ -238,6 +248,12 @@ impl Segment {
             1 => (0, 2),
             _ => (0, 1),
         };
+        // The longer minor axis first: its lines are what groups split along.
+        let (u, v) = if d[v].abs() > d[u].abs() {
+            (v, u)
+        } else {
+            (u, v)
+        };
         let e = [d[u].abs(), d[v].abs()];
         let big = [e[0].max(1), e[1].max(1)];
         Self {
@@ -282,6 +298,17 @@ impl Segment {
         let first = -(m - lo).div_euclid(2 * m);
         let last = (hi + m).div_euclid(2 * m);
         (first.max(0), last.min(self.e[1]))
+    }
+
+    /// The major offsets of the cells lines `p..=q` of the first minor axis can hold (a
+    /// superset under either rule).
+    fn major_span(&self, p: i64, q: i64) -> (i64, i64) {
+        let (lo, hi) = (
+            self.slab(0, p).0.max(0),
+            self.slab(0, q).1.min(self.major * 2 * self.half),
+        );
+        let (l, h) = (2 * self.half, self.half);
+        (-(h - lo).div_euclid(l), (hi + h).div_euclid(l))
     }
 
     /// The major offsets of the cells of line (`k1`, `k2`) the segment touches, if any.

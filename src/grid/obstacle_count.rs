@@ -43,6 +43,84 @@ impl ObstacleCounts {
     }
 }
 
+/// Log2 of the side of a `BrickCounts` brick.
+const BRICK_SHIFT: u32 = 2;
+
+/// Blocked-cell counts summed over bricks of 4x4x4 cells (4x4 in 2D): whether a box may hold an
+/// obstacle in O(1), conservatively (the box widened to whole bricks), in 1/16 of a byte per
+/// cell of a 3D grid, where a table per cell would take four bytes.
+#[derive(Debug, Clone)]
+pub struct BrickCounts {
+    /// Bricks per axis, plus one.
+    n: [usize; 3],
+    sums: Vec<u32>,
+}
+
+impl BrickCounts {
+    pub(crate) fn build(grid: &OccupancyGrid) -> Result<Self> {
+        let dims = grid.dims();
+        let bricks = dims.map(|d| d.div_ceil(1 << BRICK_SHIFT));
+        let n = bricks.map(|b| b + 1);
+        let mut sums = memory::filled("obstacle counts", n[0] * n[1] * n[2], 0u32)?;
+        let at = |i: usize, j: usize, k: usize| (i * n[1] + j) * n[2] + k;
+        for x in 0..dims[0] {
+            for y in 0..dims[1] {
+                let start = grid.index([x, y, 0]);
+                let line = &grid.cells()[start..start + dims[2]];
+                let base = at((x >> BRICK_SHIFT) + 1, (y >> BRICK_SHIFT) + 1, 1);
+                for (k, chunk) in line.chunks(1 << BRICK_SHIFT).enumerate() {
+                    sums[base + k] += chunk.iter().map(|&c| u32::from(c)).sum::<u32>();
+                }
+            }
+        }
+        // Summed volume, one axis at a time.
+        for i in 1..n[0] {
+            for j in 0..n[1] {
+                for k in 0..n[2] {
+                    sums[at(i, j, k)] += sums[at(i - 1, j, k)];
+                }
+            }
+        }
+        for i in 0..n[0] {
+            for j in 1..n[1] {
+                for k in 0..n[2] {
+                    sums[at(i, j, k)] += sums[at(i, j - 1, k)];
+                }
+            }
+        }
+        for i in 0..n[0] {
+            for j in 0..n[1] {
+                for k in 1..n[2] {
+                    sums[at(i, j, k)] += sums[at(i, j, k - 1)];
+                }
+            }
+        }
+        Ok(Self { n, sums })
+    }
+
+    /// Whether the bricks covering cells `lo..=hi` (per axis, `lo <= hi`) hold no blocked cell,
+    /// hence the box neither.
+    #[inline]
+    pub fn empty(&self, lo: [usize; 3], hi: [usize; 3]) -> bool {
+        let (a, b) = (
+            lo.map(|v| v >> BRICK_SHIFT),
+            hi.map(|v| (v >> BRICK_SHIFT) + 1),
+        );
+        let s = |i: usize, j: usize, k: usize| self.sums[(i * self.n[1] + j) * self.n[2] + k];
+        let top = s(b[0], b[1], b[2]).wrapping_sub(s(a[0], b[1], b[2]));
+        let side = s(b[0], a[1], b[2]).wrapping_sub(s(a[0], a[1], b[2]));
+        let under = s(b[0], b[1], a[2]).wrapping_sub(s(a[0], b[1], a[2]));
+        let corner = s(b[0], a[1], a[2]).wrapping_sub(s(a[0], a[1], a[2]));
+        top.wrapping_sub(side)
+            .wrapping_sub(under.wrapping_sub(corner))
+            == 0
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.sums.len() * std::mem::size_of::<u32>()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,5 +144,32 @@ mod tests {
             assert_eq!(c.count(a, b), direct);
         }
         assert_eq!(c.ratio([0, 0], [5, 4]), 6.0 / 30.0);
+    }
+
+    /// A box is empty exactly when no cell of the bricks covering it is blocked.
+    #[test]
+    fn brick_counts_match_direct_scans() {
+        let g = crate::grid::test_grids::random_grid(&[13, 9, 18], 2, 5);
+        let b = g.brick_counts().unwrap();
+        let mut rng = crate::rng::Rng::new(3);
+        let dims = g.dims();
+        for _ in 0..500 {
+            let p: [[usize; 2]; 3] = std::array::from_fn(|k| {
+                let (u, v) = (
+                    rng.next_u64() as usize % dims[k],
+                    rng.next_u64() as usize % dims[k],
+                );
+                [u.min(v), u.max(v)]
+            });
+            let direct = (p[0][0] & !3..((p[0][1] | 3) + 1).min(dims[0])).all(|x| {
+                (p[1][0] & !3..((p[1][1] | 3) + 1).min(dims[1])).all(|y| {
+                    (p[2][0] & !3..((p[2][1] | 3) + 1).min(dims[2]))
+                        .all(|z| !g.is_blocked([x, y, z].map(|v| v as i64)))
+                })
+            });
+            let lo = p.map(|r| r[0]);
+            let hi = p.map(|r| r[1]);
+            assert_eq!(b.empty(lo, hi), direct, "{p:?}");
+        }
     }
 }

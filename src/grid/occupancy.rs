@@ -1,6 +1,6 @@
 //! A 2D or 3D occupancy grid stored one byte per cell with a one-cell blocked border, so that
 //! neighbour look-ups in the search need no bounds checks.
-use super::obstacle_count::ObstacleCounts;
+use super::obstacle_count::{BrickCounts, ObstacleCounts};
 use crate::error::{CoreError, Result};
 use crate::invalid;
 use crate::memory;
@@ -19,6 +19,7 @@ pub struct OccupancyGrid {
     cells: Vec<u8>,
     blocked: usize,
     counts: OnceLock<ObstacleCounts>,
+    bricks: OnceLock<BrickCounts>,
     pub(super) bit_tables: OnceLock<super::bit_rows::BitTables>,
 }
 
@@ -96,6 +97,7 @@ impl OccupancyGrid {
             cells,
             blocked,
             counts: OnceLock::new(),
+            bricks: OnceLock::new(),
             bit_tables: OnceLock::new(),
         })
     }
@@ -135,6 +137,16 @@ impl OccupancyGrid {
             let _ = self.counts.set(ObstacleCounts::build(self)?);
         }
         Ok(self.counts.get())
+    }
+
+    /// Obstacle counts over 4x4(x4) bricks (`BrickCounts`), built on first use and kept with
+    /// the grid.
+    pub fn brick_counts(&self) -> Result<&BrickCounts> {
+        if let Some(b) = self.bricks.get() {
+            return Ok(b);
+        }
+        let b = BrickCounts::build(self)?;
+        Ok(self.bricks.get_or_init(|| b))
     }
 
     /// Padding added before each axis (1 on x and y, 1 on z for 3D grids).

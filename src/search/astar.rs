@@ -375,9 +375,9 @@ fn search(query: &Query<'_>, ws: &mut Workspace) -> Result<SearchOutcome> {
 
 /// The search loop, specialised for 2D (`THREE = false`: z is constant, 2D distances), for one
 /// goal or several (`MANY`: h is the least estimate over the goals, the goal test a look-up)
-/// and for how moves are priced. Legality is read from the occupancy bytes; a node whose
-/// neighbours all lie in its own page reaches their records by a fixed slot offset, the others
-/// through the page table.
+/// and for how moves are priced. Legality is read from the occupancy bytes; a neighbour in the
+/// node's own page is reached by a fixed slot offset (most of them, also for a node on a page's
+/// face), the others through the page table.
 fn run<const THREE: bool, const MANY: bool, C: StepCost>(
     query: &Query<'_>,
     price: C,
@@ -442,9 +442,27 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
                 + m.delta[2] as isize
         })
         .collect();
-    let interior = |q: [u32; 3]| {
-        (0..3).all(|k| shift[k] == 0 || (q[k] & local_mask[k]).wrapping_sub(1) < local_mask[k] - 1)
+    // The faces of its page a cell lies on (bit 2k: the low face along axis k, 2k + 1: the
+    // high one), and per set of faces the moves that leave the page.
+    let faces = |q: [u32; 3]| {
+        (0..3).fold(0usize, |f, k| {
+            let l = q[k] & local_mask[k];
+            let on = shift[k] != 0;
+            f | usize::from(on && l == 0) << (2 * k)
+                | usize::from(on && l == local_mask[k]) << (2 * k + 1)
+        })
     };
+    let leaving: Vec<u32> = (0..64usize)
+        .map(|f| {
+            moves.moves.iter().enumerate().fold(0u32, |bits, (i, m)| {
+                let out = (0..3).any(|k| {
+                    (f >> (2 * k) & 1 == 1 && m.delta[k] < 0)
+                        || (f >> (2 * k + 1) & 1 == 1 && m.delta[k] > 0)
+                });
+                bits | u32::from(out) << i
+            })
+        })
+        .collect();
 
     let start_idx = grid.padded_index(sq);
     let goal_idx = grid.padded_index(gq);
@@ -488,7 +506,7 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
             let alpha = goal_angle(goal_f[0] - f64::from(q[0]), goal_f[1] - f64::from(q[1]));
             bits &= u32::from(five_direction_mask(alpha));
         }
-        let inside = interior(q);
+        let crossing = leaving[faces(q)];
         let from = price.from(here);
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
@@ -497,7 +515,7 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
             let there = here.wrapping_add_signed(m.offset);
             let ng = gcur + price.step(m.cost, from, there);
-            let nslot = if inside {
+            let nslot = if crossing >> dir & 1 == 0 {
                 slot.wrapping_add_signed(in_page[dir])
             } else {
                 nodes.slot(nq)?

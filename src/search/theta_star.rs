@@ -94,7 +94,9 @@ pub fn theta_star(
     let mv = moves(planning, options.corner_cutting);
     let test = SegmentTest::new(options.radius, options.corner_cutting)?;
     let sight = match test {
-        SegmentTest::LineOfSight { corner_cutting } => Some(CentreSight::new(grid, corner_cutting)?),
+        SegmentTest::LineOfSight { corner_cutting } => {
+            Some(CentreSight::new(grid, corner_cutting)?)
+        }
         SegmentTest::Radius(_) => None,
     };
     let query = Query {
