@@ -236,7 +236,23 @@ struct Segment {
     /// E2 and E1: the factor of each minor axis's slab bounds.
     factor: [i64; 2],
     half: i64,
+    /// 1 / (2 E1 E2) and 1 / (2 major E1): the divisors of `floor_div`.
+    inv: [f64; 2],
     closed: bool,
+}
+
+/// floor(x / d) for d > 0, by a multiplication with the rounded reciprocal `inv` and one
+/// correction (exact: |x| < 2^40 here, so the product is off by far less than one).
+#[inline(always)]
+fn floor_div(x: i64, d: i64, inv: f64) -> i64 {
+    let q = (x as f64 * inv).floor() as i64;
+    if q * d > x {
+        q - 1
+    } else if (q + 1) * d <= x {
+        q + 1
+    } else {
+        q
+    }
 }
 
 impl Segment {
@@ -264,6 +280,10 @@ impl Segment {
             e,
             factor: [big[1], big[0]],
             half: big[0] * big[1],
+            inv: [
+                1.0 / (2 * big[0] * big[1]) as f64,
+                1.0 / (2 * d[m].abs() * big[0]).max(1) as f64,
+            ],
             closed,
         }
     }
@@ -295,8 +315,9 @@ impl Segment {
         let (lo, hi) = self.slab(0, k1);
         let (lo, hi) = (lo.max(0), hi.min(self.major * 2 * self.half));
         let m = self.major * self.factor[1];
-        let first = -(m - lo).div_euclid(2 * m);
-        let last = (hi + m).div_euclid(2 * m);
+        let inv = self.inv[1];
+        let first = -floor_div(m - lo, 2 * m, inv);
+        let last = floor_div(hi + m, 2 * m, inv);
         (first.max(0), last.min(self.e[1]))
     }
 
@@ -308,7 +329,8 @@ impl Segment {
             self.slab(0, q).1.min(self.major * 2 * self.half),
         );
         let (l, h) = (2 * self.half, self.half);
-        (-(h - lo).div_euclid(l), (hi + h).div_euclid(l))
+        let inv = self.inv[0];
+        (-floor_div(h - lo, l, inv), floor_div(hi + h, l, inv))
     }
 
     /// The major offsets of the cells of line (`k1`, `k2`) the segment touches, if any.
@@ -318,13 +340,18 @@ impl Segment {
         let (l2, h2) = self.slab(1, k2);
         let lo = l1.max(l2).max(0);
         let hi = h1.min(h2).min(self.major * 2 * self.half);
-        let (l, h) = (2 * self.half, self.half);
+        let (l, h, inv) = (2 * self.half, self.half, self.inv[0]);
         if self.closed {
             // Cell i's closed span meets [lo, hi].
-            (lo <= hi).then(|| (-(h - lo).div_euclid(l), (hi + h).div_euclid(l)))
+            (lo <= hi).then(|| (-floor_div(h - lo, l, inv), floor_div(hi + h, l, inv)))
         } else {
             // Cell i's open span meets the open part of [lo, hi], which has positive length.
-            (lo < hi).then(|| ((lo - h).div_euclid(l) + 1, -(-(hi + h)).div_euclid(l) - 1))
+            (lo < hi).then(|| {
+                (
+                    floor_div(lo - h, l, inv) + 1,
+                    -floor_div(-(hi + h), l, inv) - 1,
+                )
+            })
         }
     }
 }

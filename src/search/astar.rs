@@ -339,6 +339,80 @@ pub(crate) fn key_scale(typical: f64) -> f64 {
     }
 }
 
+/// Neighbour records by slot offset: a move that stays in the node's page (most of them, also
+/// from a node on a page's face) moves its slot by a fixed offset; the others go through the
+/// page table.
+pub(crate) struct PageSteps {
+    in_page: Vec<isize>,
+    /// Per set of page faces a cell lies on (bit 2k: the low face along axis k, 2k + 1: the
+    /// high one), the moves that leave the page.
+    leaving: Vec<u32>,
+    shift: [u32; 3],
+    mask: [u32; 3],
+}
+
+impl PageSteps {
+    pub(crate) fn new(nodes: &PagedNodes, moves: &MoveSet) -> Self {
+        let shift = nodes.shift();
+        let in_page = moves
+            .moves
+            .iter()
+            .map(|m| {
+                ((m.delta[0] as isize) << (shift[1] + shift[2]))
+                    + ((m.delta[1] as isize) << shift[2])
+                    + m.delta[2] as isize
+            })
+            .collect();
+        let leaving = (0..64usize)
+            .map(|f| {
+                moves.moves.iter().enumerate().fold(0u32, |bits, (i, m)| {
+                    let out = (0..3).any(|k| {
+                        (f >> (2 * k) & 1 == 1 && m.delta[k] < 0)
+                            || (f >> (2 * k + 1) & 1 == 1 && m.delta[k] > 0)
+                    });
+                    bits | u32::from(out) << i
+                })
+            })
+            .collect();
+        Self {
+            in_page,
+            leaving,
+            shift,
+            mask: shift.map(|b| (1u32 << b) - 1),
+        }
+    }
+
+    /// The moves from the cell at padded coordinates `q` that leave its page.
+    #[inline(always)]
+    pub(crate) fn leaving(&self, q: [u32; 3]) -> u32 {
+        let faces = (0..3).fold(0usize, |f, k| {
+            let l = q[k] & self.mask[k];
+            let on = self.shift[k] != 0;
+            f | usize::from(on && l == 0) << (2 * k)
+                | usize::from(on && l == self.mask[k]) << (2 * k + 1)
+        });
+        self.leaving[faces]
+    }
+
+    /// The slot of neighbour `nq`, reached from `slot` by move `dir` (`crossing` is
+    /// `leaving` of the node).
+    #[inline(always)]
+    pub(crate) fn slot(
+        &self,
+        nodes: &mut PagedNodes,
+        crossing: u32,
+        slot: usize,
+        dir: usize,
+        nq: [u32; 3],
+    ) -> Result<usize> {
+        if crossing >> dir & 1 == 0 {
+            Ok(slot.wrapping_add_signed(self.in_page[dir]))
+        } else {
+            nodes.slot(nq)
+        }
+    }
+}
+
 fn search(query: &Query<'_>, ws: &mut Workspace) -> Result<SearchOutcome> {
     let (nodes, open) = ws.prepare(query.grid)?;
     let three = query.grid.ndim() == 3;
@@ -431,38 +505,7 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
             .fold(f64::INFINITY, f64::min)
     };
 
-    let shift = nodes.shift();
-    let local_mask = shift.map(|b| (1u32 << b) - 1);
-    let in_page: Vec<isize> = moves
-        .moves
-        .iter()
-        .map(|m| {
-            ((m.delta[0] as isize) << (shift[1] + shift[2]))
-                + ((m.delta[1] as isize) << shift[2])
-                + m.delta[2] as isize
-        })
-        .collect();
-    // The faces of its page a cell lies on (bit 2k: the low face along axis k, 2k + 1: the
-    // high one), and per set of faces the moves that leave the page.
-    let faces = |q: [u32; 3]| {
-        (0..3).fold(0usize, |f, k| {
-            let l = q[k] & local_mask[k];
-            let on = shift[k] != 0;
-            f | usize::from(on && l == 0) << (2 * k)
-                | usize::from(on && l == local_mask[k]) << (2 * k + 1)
-        })
-    };
-    let leaving: Vec<u32> = (0..64usize)
-        .map(|f| {
-            moves.moves.iter().enumerate().fold(0u32, |bits, (i, m)| {
-                let out = (0..3).any(|k| {
-                    (f >> (2 * k) & 1 == 1 && m.delta[k] < 0)
-                        || (f >> (2 * k + 1) & 1 == 1 && m.delta[k] > 0)
-                });
-                bits | u32::from(out) << i
-            })
-        })
-        .collect();
+    let steps = PageSteps::new(nodes, moves);
 
     let start_idx = grid.padded_index(sq);
     let goal_idx = grid.padded_index(gq);
@@ -506,7 +549,7 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
             let alpha = goal_angle(goal_f[0] - f64::from(q[0]), goal_f[1] - f64::from(q[1]));
             bits &= u32::from(five_direction_mask(alpha));
         }
-        let crossing = leaving[faces(q)];
+        let crossing = steps.leaving(q);
         let from = price.from(here);
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
@@ -515,11 +558,7 @@ fn run<const THREE: bool, const MANY: bool, C: StepCost>(
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
             let there = here.wrapping_add_signed(m.offset);
             let ng = gcur + price.step(m.cost, from, there);
-            let nslot = if crossing >> dir & 1 == 0 {
-                slot.wrapping_add_signed(in_page[dir])
-            } else {
-                nodes.slot(nq)?
-            };
+            let nslot = steps.slot(nodes, crossing, slot, dir, nq)?;
             // Closed records hold a negative g, so this also skips them.
             let g = nodes.g(nslot);
             if ng >= *g {

@@ -24,7 +24,7 @@
 //!   being expanded at once (`reinsert_repaired`): that keeps every expanded node's g at or
 //!   below its octile grid distance, so the returned length never exceeds the octile optimum.
 //!   The paper expands the repaired node at once; `reinsert_repaired = false` does that.
-use super::astar::{OpenEntry, SearchOutcome};
+use super::astar::{OpenEntry, PageSteps, SearchOutcome};
 use super::neighborhood::{moves, MoveSet};
 use super::open_list::{Keyed, OpenList};
 use super::radius::RadiusGrid;
@@ -193,6 +193,7 @@ fn run(
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
 
+    let steps = PageSteps::new(nodes, moves);
     let goal_idx = planning.padded_index(gq);
     let start_slot = nodes.slot(sq)?;
     *nodes.g(start_slot) = 0.0;
@@ -217,7 +218,7 @@ fn run(
             // SetVertex: the assumed shortcut from the parent, tested now.
             let p = links.get(slot);
             if p != slot && !free(nodes.coords(p), q) {
-                let (best, best_g) = repair(nodes, moves, cells, here, q, slot)?;
+                let (best, best_g) = repair(nodes, &steps, moves, cells, here, q, slot)?;
                 links.set(slot, best)?;
                 if query.reinsert && best_g > gcur {
                     *nodes.g(slot) = best_g;
@@ -245,12 +246,13 @@ fn run(
         let pq = nodes.coords(p);
         let gp = nodes.cost(p);
         let mut bits = moves.legal(cells, here);
+        let crossing = steps.leaving(q);
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let m = &moves.moves[dir];
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
-            let nslot = nodes.slot(nq)?;
+            let nslot = steps.slot(nodes, crossing, slot, dir, nq)?;
             let old = *nodes.g(nslot);
             // Path 2 (through the parent) is never longer than path 1 (through this node), so
             // a path 2 that does not improve the neighbour means neither does; closed
@@ -321,6 +323,7 @@ fn run(
 /// neighbour, so one exists.
 fn repair(
     nodes: &mut PagedNodes,
+    steps: &PageSteps,
     moves: &MoveSet,
     cells: &[u8],
     here: usize,
@@ -329,12 +332,13 @@ fn repair(
 ) -> Result<(usize, f64)> {
     let (mut best, mut best_g) = (slot, f64::INFINITY);
     let mut bits = moves.legal(cells, here);
+    let crossing = steps.leaving(q);
     while bits != 0 {
         let dir = bits.trailing_zeros() as usize;
         bits &= bits - 1;
         let m = &moves.moves[dir];
         let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
-        let nslot = nodes.slot(nq)?;
+        let nslot = steps.slot(nodes, crossing, slot, dir, nq)?;
         let g = *nodes.g(nslot);
         if g.is_sign_negative() {
             let through = -g + m.cost;
