@@ -112,7 +112,7 @@ pub fn theta_star(
         budget: options.max_expansions.unwrap_or(u64::MAX),
         stop,
     };
-    let (nodes, open) = ws.prepare(planning)?;
+    let (nodes, open) = ws.prepare_linked(planning)?;
     let mut out = run(&query, nodes, open)?;
     out.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
@@ -133,32 +133,6 @@ struct Query<'a> {
     reinsert: bool,
     budget: u64,
     stop: &'a Interrupt<'a>,
-}
-
-/// Parent links: per node slot, the slot of its parent (the start is its own parent). Grown
-/// page by page as the node store hands out slots.
-struct Links {
-    parent: Vec<u32>,
-    page: usize,
-}
-
-impl Links {
-    #[inline]
-    fn set(&mut self, slot: usize, parent: usize) -> Result<()> {
-        if slot >= self.parent.len() {
-            let end = (slot / self.page + 1) * self.page;
-            let more = end - self.parent.len();
-            memory::reserve("search nodes", &mut self.parent, more)?;
-            self.parent.resize(end, u32::MAX);
-        }
-        self.parent[slot] = parent as u32;
-        Ok(())
-    }
-
-    #[inline]
-    fn get(&self, slot: usize) -> usize {
-        self.parent[slot] as usize
-    }
 }
 
 /// Euclidean distance between padded coordinates.
@@ -186,10 +160,6 @@ fn run(
     };
     let (sq, gq) = (to_padded(query.start), to_padded(query.goal));
     let cells = planning.cells();
-    let mut links = Links {
-        parent: Vec::new(),
-        page: 1 << nodes.shift().iter().sum::<u32>(),
-    };
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
 
@@ -197,7 +167,7 @@ fn run(
     let goal_idx = planning.padded_index(gq);
     let start_slot = nodes.slot(sq)?;
     *nodes.g(start_slot) = 0.0;
-    links.set(start_slot, start_slot)?;
+    *nodes.link(start_slot) = start_slot as u32;
     let h0 = distance(sq, gq);
     open.reset(h0);
     open.push(OpenEntry::new(h0, planning.padded_index(sq), start_slot))?;
@@ -216,10 +186,10 @@ fn run(
         };
         if query.lazy {
             // SetVertex: the assumed shortcut from the parent, tested now.
-            let p = links.get(slot);
+            let p = *nodes.link(slot) as usize;
             if p != slot && !free(nodes.coords(p), q) {
                 let (best, best_g) = repair(nodes, &steps, moves, cells, here, q, slot)?;
-                links.set(slot, best)?;
+                *nodes.link(slot) = best as u32;
                 if query.reinsert && best_g > gcur {
                     *nodes.g(slot) = best_g;
                     open.push(OpenEntry::new(best_g + distance(q, gq), here, slot))?;
@@ -242,7 +212,7 @@ fn run(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        let p = links.get(slot);
+        let p = *nodes.link(slot) as usize;
         let pq = nodes.coords(p);
         let gp = nodes.cost(p);
         let mut bits = moves.legal(cells, here);
@@ -270,7 +240,7 @@ fn run(
                 continue;
             }
             *nodes.g(nslot) = ng;
-            links.set(nslot, parent)?;
+            *nodes.link(nslot) = parent as u32;
             open.push(OpenEntry::new(
                 ng + distance(nq, gq),
                 here.wrapping_add_signed(m.offset),
@@ -280,9 +250,7 @@ fn run(
         }
     }
 
-    let memory_bytes = nodes.bytes()
-        + open.capacity_bytes()
-        + links.parent.capacity() * std::mem::size_of::<u32>();
+    let memory_bytes = nodes.bytes() + open.capacity_bytes();
     let (path, cost) = if status == SearchStatus::Found {
         let mut slot = nodes.slot(gq)?;
         let cost = nodes.cost(slot);
@@ -294,7 +262,7 @@ fn run(
                 &mut path,
                 std::array::from_fn(|k| (q[k] as usize) - pad[k]),
             )?;
-            let p = links.get(slot);
+            let p = *nodes.link(slot) as usize;
             if p == slot {
                 break;
             }
