@@ -241,11 +241,12 @@ struct Segment {
     closed: bool,
 }
 
-/// floor(x / d) for d > 0, by a multiplication with the rounded reciprocal `inv` and one
-/// correction (exact: |x| < 2^40 here, so the product is off by far less than one).
+/// floor(x / d) for d > 0, by a multiplication with the rounded reciprocal `inv`, truncated,
+/// and one correction (exact: |x| < 2^40 here, so the product is off by far less than 1 / d,
+/// and the truncation by at most one).
 #[inline(always)]
 fn floor_div(x: i64, d: i64, inv: f64) -> i64 {
-    let q = (x as f64 * inv).floor() as i64;
+    let q = (x as f64 * inv) as i64;
     if q * d > x {
         q - 1
     } else if (q + 1) * d <= x {
