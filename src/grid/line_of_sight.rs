@@ -6,7 +6,7 @@
 //! counts; with corner cutting only entering the open interior counts. A grid path is valid under
 //! the MovingAI rule exactly when each of its steps passes the closed test.
 use super::bit_rows::{BitLines, BitTables};
-use super::obstacle_count::{BrickCounts, ObstacleCounts};
+use super::obstacle_count::BrickCounts;
 use super::occupancy::out_of_bounds;
 use super::OccupancyGrid;
 use crate::error::Result;
@@ -96,24 +96,16 @@ pub fn for_each_touched_cell<F: FnMut([i64; 3]) -> bool>(
 /// Line of sight between cell centres read from the grid's bit tables, with exactly
 /// `line_of_sight`'s rule (closed squares without corner cutting, open interiors with it): the
 /// segment's cells are, along its major axis, one run per line of the other axes, found in
-/// integer arithmetic and tested a 64-cell word at a time. Obstacle counts first clear whole
-/// groups of lines at once (a box holding no obstacle: the summed-area table in 2D, counts over
-/// 4x4x4 bricks in 3D), so a long segment through open space costs a few look-ups rather than a
-/// scan. Theta*'s test.
+/// integer arithmetic and tested a 64-cell word at a time. Obstacle counts over 4x4(x4) bricks
+/// first clear whole groups of lines at once (a box holding no obstacle), so a long segment
+/// through open space costs a few look-ups rather than a scan. Theta*'s test.
 #[derive(Debug, Clone, Copy)]
 pub struct CentreSight<'a> {
     tables: &'a BitTables,
-    boxes: Boxes<'a>,
+    bricks: &'a BrickCounts,
     padded: [usize; 3],
     pad: [usize; 3],
     closed: bool,
-}
-
-/// Which obstacle counts tell a box free.
-#[derive(Debug, Clone, Copy)]
-enum Boxes<'a> {
-    Cells(&'a ObstacleCounts),
-    Bricks(&'a BrickCounts),
 }
 
 /// Groups of at most this many lines are scanned rather than split further.
@@ -121,15 +113,11 @@ const LEAF_LINES: i64 = 8;
 
 impl<'a> CentreSight<'a> {
     /// The test on `grid` under the corner rule; builds (once, kept with the grid) its bit
-    /// tables and its obstacle counts.
+    /// tables and its brick counts.
     pub fn new(grid: &'a OccupancyGrid, corner_cutting: bool) -> Result<Self> {
-        let boxes = match grid.obstacle_counts()? {
-            Some(c) => Boxes::Cells(c),
-            None => Boxes::Bricks(grid.brick_counts()?),
-        };
         Ok(Self {
             tables: grid.bit_tables()?,
-            boxes,
+            bricks: grid.brick_counts()?,
             padded: grid.padded_dims(),
             pad: grid.pad(),
             closed: !corner_cutting,
@@ -158,11 +146,7 @@ impl<'a> CentreSight<'a> {
             std::array::from_fn(|k| lo[k].min(hi[k]) - self.pad[k]),
             std::array::from_fn(|k| lo[k].max(hi[k]) - self.pad[k]),
         );
-        let empty = match self.boxes {
-            Boxes::Cells(c) => c.count([lo[0], lo[1]], [hi[0], hi[1]]) == 0,
-            Boxes::Bricks(b) => b.empty(lo, hi),
-        };
-        if empty {
+        if self.bricks.empty(lo, hi) {
             return true;
         }
         if q - p < LEAF_LINES {

@@ -48,7 +48,7 @@ const BRICK_SHIFT: u32 = 2;
 
 /// Blocked-cell counts summed over bricks of 4x4x4 cells (4x4 in 2D): whether a box may hold an
 /// obstacle in O(1), conservatively (the box widened to whole bricks), in 1/16 of a byte per
-/// cell of a 3D grid, where a table per cell would take four bytes.
+/// cell of a 3D grid and 1/2 of a 2D one, where a table per cell takes four bytes.
 #[derive(Debug, Clone)]
 pub struct BrickCounts {
     /// Bricks per axis, plus one.
@@ -149,7 +149,12 @@ mod tests {
     /// A box is empty exactly when no cell of the bricks covering it is blocked.
     #[test]
     fn brick_counts_match_direct_scans() {
-        let g = crate::grid::test_grids::random_grid(&[13, 9, 18], 2, 5);
+        for shape in [&[13, 9, 18][..], &[37, 22]] {
+            brick_counts_on(&crate::grid::test_grids::random_grid(shape, 2, 5));
+        }
+    }
+
+    fn brick_counts_on(g: &OccupancyGrid) {
         let b = g.brick_counts().unwrap();
         let mut rng = crate::rng::Rng::new(3);
         let dims = g.dims();
