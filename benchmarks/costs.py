@@ -33,9 +33,7 @@ import argparse
 import json
 import math
 import os
-import platform
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +41,7 @@ import numpy as np
 import uavplan
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from peers import core_build, cpu_model, to_json  # noqa: E402
+from peers import run_meta, to_json  # noqa: E402
 from shortest_path import best as timed  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -256,11 +254,7 @@ def main(argv: list[str] | None = None) -> int:
         "occupancy_astar_1024_sum_of_best_s": occupancy["sum_of_best_s"],
     }
     meta = {
-        "command": " ".join(["benchmarks/costs.py"] + (argv if argv is not None else sys.argv[1:])),
-        "cpu": cpu_model(),
-        "machine": f"{platform.system()} {platform.machine()}, Python {platform.python_version()}",
-        "core_build": core_build(),
-        "date": time.strftime("%Y-%m-%d %H:%M"),
+        **run_meta("benchmarks/costs.py", argv),
         "load_average_at_start": load,
         "load_average_at_end": os.getloadavg(),
     }

@@ -949,6 +949,18 @@ def core_build() -> dict[str, Any]:
     }
 
 
+def run_meta(script: str, argv: list[str] | None) -> dict[str, Any]:
+    """What a benchmark run records about itself: its command line, the machine, the timed
+    build, the date."""
+    return {
+        "command": " ".join([script] + (argv if argv is not None else sys.argv[1:])),
+        "cpu": cpu_model(),
+        "machine": f"{platform.system()} {platform.machine()}, Python {platform.python_version()}",
+        "core_build": core_build(),
+        "date": time.strftime("%Y-%m-%d %H:%M"),
+    }
+
+
 def cpu_model() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():

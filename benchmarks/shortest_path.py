@@ -27,7 +27,6 @@ import gc
 import json
 import math
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -46,10 +45,9 @@ from peers import (  # noqa: E402
     Query,
     TcodPeer,
     check_path,
-    core_build,
-    cpu_model,
     movingai_problems,
     random_problem,
+    run_meta,
     to_json,
 )
 
@@ -375,13 +373,7 @@ def main(argv: list[str] | None = None) -> int:
             "paper_repeated_query_max_s": max(r["repeated_s"] for r in paper),
             "shortest_path_many_speedup_1_to_2_threads": {r["workload"]: r["speedup"] for r in threads},
         }
-    meta = {
-        "command": " ".join(["benchmarks/shortest_path.py"] + (argv if argv is not None else sys.argv[1:])),
-        "cpu": cpu_model(),
-        "machine": f"{platform.system()} {platform.machine()}, Python {platform.python_version()}",
-        "core_build": core_build(),
-        "date": time.strftime("%Y-%m-%d %H:%M"),
-    }
+    meta = run_meta("benchmarks/shortest_path.py", argv)
     out = args.out or RESULTS / ("shortest_path-quick" if args.quick else "shortest_path")
     out.parent.mkdir(parents=True, exist_ok=True)
     Path(f"{out}.json").write_text(

@@ -31,17 +31,16 @@ from __future__ import annotations
 import argparse
 import gc
 import json
-import platform
 import sys
 import time
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 import uavplan
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from peers import TcodPeer, check_path, core_build, cpu_model, random_problem, to_json  # noqa: E402
+from peers import TcodPeer, check_path, random_problem, run_meta, to_json  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 SEED = 20240601
@@ -61,6 +60,16 @@ def best(run: Callable[[], Any], repeats: int, clock: Callable[[], float]) -> tu
         finally:
             gc.enable()
     return min(times), out
+
+
+def shown(row: dict, line: Callable[[dict], str]) -> dict:
+    """`row`, printed as its table line."""
+    print(line(row), flush=True)
+    return row
+
+
+def shown_all(line: Callable[[dict], str], rows: Iterator[dict]) -> list[dict]:
+    return [shown(row, line) for row in rows]
 
 
 def any_angle_valid(blocked: np.ndarray, r: Any, corner_cutting: bool = False) -> bool:
@@ -88,8 +97,7 @@ def theta_rows(name: str, blocked: np.ndarray, start: tuple, goal: tuple, repeat
         assert r.cost <= row["astar"]["cost"] + 1e-9, (name, key, r.cost)
         row[f"{key}_over_jps"] = row[key]["s"] / row["jps"]["s"]
     assert abs(row["jps"]["cost"] - row["astar"]["cost"]) < 1e-9
-    print(theta_line(row), flush=True)
-    return row
+    return shown(row, theta_line)
 
 
 def theta_line(row: dict) -> str:
@@ -107,8 +115,7 @@ THETA_HEADER = (
 )
 
 
-def corridor_rows(lengths: tuple[int, ...], clock) -> list[dict]:
-    rows = []
+def corridor_rows(lengths: tuple[int, ...], clock) -> Iterator[dict]:
     for n in lengths:
         blocked = np.zeros((n, 1), bool)
         grid = uavplan.OccupancyGrid(blocked)
@@ -116,9 +123,7 @@ def corridor_rows(lengths: tuple[int, ...], clock) -> list[dict]:
         lz, rl = best(lambda: uavplan.theta_star(grid, (0, 0), (n - 1, 0), lazy=True), 1, clock)
         assert r.found and rl.found and np.asarray(r.path).tolist() == [[0, 0], [n - 1, 0]]
         row = {"cells": n, "theta_s": s, "lazy_s": lz, "theta_ns_per_cell": s / n * 1e9, "lazy_ns_per_cell": lz / n * 1e9}
-        rows.append(row)
-        print(corridor_line(row), flush=True)
-    return rows
+        yield row
 
 
 def corridor_line(row: dict) -> str:
@@ -131,11 +136,10 @@ def corridor_line(row: dict) -> str:
 CORRIDOR_HEADER = "| cells | Theta* ms | ns / cell | Lazy Theta* ms | ns / cell |\n|---:|---:|---:|---:|---:|"
 
 
-def paper_rows(size: int, repeats: int, clock) -> list[dict]:
+def paper_rows(size: int, repeats: int, clock) -> Iterator[dict]:
     from uavplan.maps import paper_3d, paper_3d_queries
 
     q = paper_3d_queries(size)
-    rows = []
     for k in (1, 2, 3):
         blocked = paper_3d(k, size=size)
         grid = uavplan.OccupancyGrid(blocked)
@@ -156,9 +160,7 @@ def paper_rows(size: int, repeats: int, clock) -> list[dict]:
             "cost": r.cost,
             "cost_astar": a.cost,
         }
-        rows.append(row)
-        print(paper_line(row), flush=True)
-    return rows
+        yield row
 
 
 def paper_line(row: dict) -> str:
@@ -175,9 +177,8 @@ PAPER_HEADER = (
 )
 
 
-def tcod_rows(sizes: tuple[tuple[int, bool], ...], repeats: int, clock) -> list[dict]:
+def tcod_rows(sizes: tuple[tuple[int, bool], ...], repeats: int, clock) -> Iterator[dict]:
     tcod = TcodPeer()
-    rows = []
     for size, cc in sizes:
         p = random_problem(size, 0.2, 3, SEED)
         (q,) = p.queries
@@ -206,9 +207,7 @@ def tcod_rows(sizes: tuple[tuple[int, bool], ...], repeats: int, clock) -> list[
             "expanded": r.expanded,
             "cost": r.cost,
         }
-        rows.append(row)
-        print(tcod_line(row), flush=True)
-    return rows
+        yield row
 
 
 def tcod_line(row: dict) -> str:
@@ -247,11 +246,12 @@ def main(argv: list[str] | None = None) -> int:
     (q,) = p.queries
     theta.append(theta_rows(p.name, p.blocked, q.start, q.goal, args.repeats, clock))
     print("\n" + CORRIDOR_HEADER)
-    corridor = corridor_rows((10**4, 3 * 10**4) if args.quick else (10**4, 3 * 10**4, 10**5, 10**6), clock)
+    corridor = shown_all(corridor_line, corridor_rows((10**4, 3 * 10**4) if args.quick else (10**4, 3 * 10**4, 10**5, 10**6), clock))
     print("\n" + PAPER_HEADER)
-    paper = paper_rows(100 if args.quick else 500, args.repeats, clock)
+    paper = shown_all(paper_line, paper_rows(100 if args.quick else 500, args.repeats, clock))
     print("\n" + TCOD_HEADER)
-    tcod = tcod_rows(((48, False), (64, True)) if args.quick else ((96, False), (128, True)), max(args.repeats, 5), clock)
+    sizes = ((48, False), (64, True)) if args.quick else ((96, False), (128, True))
+    tcod = shown_all(tcod_line, tcod_rows(sizes, max(args.repeats, 5), clock))
     summary = {
         "open_max_s": max(max(r["theta_star"]["first_s"], r["lazy_theta_star"]["first_s"]) for r in theta[:2]),
         "random_5pct_theta_over_jps": theta[2]["theta_star_over_jps"],
@@ -262,14 +262,7 @@ def main(argv: list[str] | None = None) -> int:
         "tcod_over_ours_prepared": {f"{r['map']} {r['rule']}": r["ratio_prepared"] for r in tcod},
         "tcod_over_ours_oneshot": {f"{r['map']} {r['rule']}": r["ratio_oneshot"] for r in tcod},
     }
-    meta = {
-        "command": " ".join(["benchmarks/theta.py"] + (argv if argv is not None else sys.argv[1:])),
-        "clock": args.clock,
-        "cpu": cpu_model(),
-        "machine": f"{platform.system()} {platform.machine()}, Python {platform.python_version()}",
-        "core_build": core_build(),
-        "date": time.strftime("%Y-%m-%d %H:%M"),
-    }
+    meta = {**run_meta("benchmarks/theta.py", argv), "clock": args.clock}
     out = args.out or RESULTS / ("theta-quick" if args.quick else "theta")
     out.parent.mkdir(parents=True, exist_ok=True)
     data = {"meta": meta, "summary": summary, "theta": theta, "corridor": corridor, "paper_3d": paper, "tcod_3d": tcod}
