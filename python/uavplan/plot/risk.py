@@ -52,8 +52,13 @@ def plot_tradeoff(
     longer = [100 * (p["length"] / base["length"] - 1) for p in ordered]
     removed = [100 * (1 - p["risk"] / base["risk"]) for p in ordered]
     ax.plot(longer, removed, "o-", color="tab:red", lw=1.4, ms=4)
+    # One label per point drawn: weights giving the same path share it; labels alternate below and
+    # above the front so that neighbouring points' labels do not overwrite each other.
+    labels: dict[tuple[float, float], list[str]] = {}
     for x, y, p in zip(longer, removed, ordered):
-        ax.annotate(f"w={p['weight']:g}", (x, y), textcoords="offset points", xytext=(4, -10), fontsize=7)
+        labels.setdefault((round(x, 2), round(y, 2)), []).append(f"{p['weight']:g}")
+    for k, ((x, y), weights) in enumerate(labels.items()):
+        ax.annotate("w=" + ", ".join(weights), (x, y), textcoords="offset points", xytext=(4, -10 if k % 2 == 0 else 5), fontsize=7)
     for b in budgets:
         ax.axvline(b["budget"], ls="--", color="grey", lw=0.8)
         ax.plot([b["longer_pct"]], [b["risk_removed_pct"]], "*", color="tab:blue", ms=11)
