@@ -37,8 +37,9 @@ _EXTRAS = {
     "docs/guide/missions_out.md": ("yaml", "PIL", "pymap3d", "shapely"),
 }
 collect_ignore = [path for path, needs in _EXTRAS.items() if _missing(*needs)]
-# Never collected as doctests: the docs' own configuration and the gallery (sphinx runs it).
-collect_ignore += ["docs/conf.py", "examples"]
+# Never collected as doctests: the docs' own configuration, the gallery (sphinx runs it) and the
+# deprecated short module names, whose import warns (tests/test_data.py checks them).
+collect_ignore += ["docs/conf.py", "examples", "python/uavplan/fusion.py", "python/uavplan/terrain.py"]
 
 
 @pytest.fixture(autouse=True)
