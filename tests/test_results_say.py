@@ -99,19 +99,32 @@ def test_nearest_free_refuses_bad_arguments():
         uavplan.nearest_free(grid, (1.5, 1))
 
 
-def test_a_radius_no_path_names_the_narrowest_cell_in_cells():
+def test_a_radius_no_path_names_the_bottleneck_in_cells():
     grid = np.zeros((20, 20), dtype=bool)
     grid[10, :] = True
-    grid[10, 9:12] = False  # a gap three cells wide
-    r = uavplan.astar(grid, (3, 3), (16, 16), radius=2.0)
-    assert r.status == "no_path"
-    free = uavplan.astar(grid, (3, 3), (16, 16))
-    clear = [uavplan.clearance(grid, [p]) for p in free.path]
-    k = int(np.argmin(clear))
-    assert f"narrowest at cell {tuple(int(v) for v in free.path[k])}, clearance {clear[k]:.4g} cells" in r.message
-    assert clear[k] < 2.0 and "in cells" in r.message
-    for plan in (uavplan.shortest_path, uavplan.theta_star):
-        assert "narrowest at cell" in plan(grid, (3, 3), (16, 16), radius=2.0).message
+    grid[10, 9:12] = False  # a gap three cells wide: its middle cell keeps 1.5 from the wall's ends
+    for plan in (uavplan.astar, uavplan.shortest_path, uavplan.theta_star):
+        r = plan(grid, (3, 3), (16, 16), radius=2.0)
+        assert r.status == "no_path"
+        assert "bottleneck is cell (10, 10), clearance 1.5 cells" in r.message and "in cells" in r.message
+    # The bottleneck is the largest radius that reaches the goal.
+    assert uavplan.astar(grid, (3, 3), (16, 16), radius=1.5).found
+    assert not uavplan.astar(grid, (3, 3), (16, 16), radius=1.5 + 1e-9).found
+
+
+@settings(deadline=None, max_examples=40)
+@given(hnp.arrays(bool, (14, 14), elements=st.sampled_from([False] * 3 + [True])))
+def test_the_bottleneck_is_the_largest_radius_that_reaches_the_goal(grid):
+    grid[:5, :5] = grid[9:, 9:] = False  # the ends (2, 2) and (11, 11) keep 2.5 from everything
+    ends = (2, 2), (11, 11)
+    r = uavplan.astar(grid, *ends, radius=2.5)
+    if r.found or not uavplan.astar(grid, *ends).found:
+        return
+    clear = float(r.message.split("clearance ")[1].split(" cells")[0])
+    cell = tuple(int(v) for v in r.message.split("bottleneck is cell (")[1].split(")")[0].split(","))
+    assert clear == pytest.approx(uavplan.clearance(grid, [cell]), rel=1e-3) and clear < 2.5
+    assert uavplan.astar(grid, *ends, radius=clear * (1 - 1e-3)).found
+    assert not uavplan.astar(grid, *ends, radius=min(clear * (1 + 1e-3), 2.5)).found
 
 
 def test_an_end_too_close_points_to_nearest_free():

@@ -466,21 +466,14 @@ def _why(raw: tuple, grid: Any, start: Any, goal: Any, radius: float, options: d
         return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}"
     free = _core.search(grid, start, goal, **{**options, "max_expansions": None})
     if free[0] == "found":
-        where, clear = _narrowest(_walls(grid), free[1])
+        clear, where = _core.widest_bottleneck(_walls(grid), start, free[1][-1], radius)
         return (
             f"radius={radius} blocked it: the goal {tuple(goal)} is reachable at radius 0 (cost {free[2]:.6g}), "
-            f"but every way passes closer than {radius} cells to an obstacle or the grid's border; the shortest way "
-            f"at radius 0 is narrowest at cell {where}, clearance {clear:.4g} cells (radius and clearance are in cells)"
+            f"but every way passes closer than {radius} cells to an obstacle or the grid's border; the widest way's "
+            f"bottleneck is cell {tuple(where)}, clearance {clear:.4g} cells (the largest radius that reaches the goal; "
+            "radius and clearance are in cells)"
         )
     return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}, even at radius 0"
-
-
-def _narrowest(grid: Any, path: np.ndarray) -> tuple[tuple[int, ...], float]:
-    """The cell of a grid path with the least clearance and that clearance (cells): where a
-    radius stops the path (a move keeps the least clearance of its cells, module radius.rs)."""
-    clear = [_core.clearance(grid, np.asarray([p], dtype=np.float64)) for p in path]
-    k = int(np.argmin(clear))
-    return tuple(int(v) for v in path[k]), float(clear[k])
 
 
 def cost_to_go(

@@ -67,6 +67,31 @@ pub fn nearest_free(
     Ok(found.map(|p| p[..g.ndim()].to_vec()))
 }
 
+/// The widest way's bottleneck from free `start` to free `goal` (see
+/// `search::bottleneck`): (clearance capped at `cap`, cell), or None when no way exists.
+#[pyfunction]
+pub fn widest_bottleneck(
+    py: Python<'_>,
+    grid: &Bound<'_, PyAny>,
+    start: &Bound<'_, PyAny>,
+    goal: &Bound<'_, PyAny>,
+    cap: f64,
+) -> PyResult<Option<(f64, Vec<usize>)>> {
+    let g = PyOccupancyGrid::coerce(grid)?;
+    let g = &*g.get().grid;
+    let (s, t) = (cell("start", start)?, cell("goal", goal)?);
+    if !(cap > 0.0 && cap.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "cap: must be a finite number > 0 (cells), got {cap}"
+        )));
+    }
+    let (s, t) = (g.free_cell("start", &s)?, g.free_cell("goal", &t)?);
+    let found = detach(py, |stop| {
+        crate::search::bottleneck::widest_bottleneck(g, s, t, cap, stop)
+    })?;
+    Ok(found.map(|b| (b.clearance, b.cell[..g.ndim()].to_vec())))
+}
+
 fn named_cell(obj: &Bound<'_, PyAny>) -> PyResult<Vec<i64>> {
     cell("cell", obj)
 }

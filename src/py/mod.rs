@@ -41,6 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometry::line_of_sight, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::clearance, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::nearest_free, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::widest_bottleneck, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::path_length, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::turning_angle, m)?)?;
     m.add_function(wrap_pyfunction!(

@@ -2,6 +2,7 @@
 //! cost grids), cost-to-go fields, and the status vocabulary every planner reports in.
 mod anya;
 mod astar;
+pub mod bottleneck;
 mod cost_to_go;
 pub mod heuristic;
 mod jps;
