@@ -1,6 +1,6 @@
 """Results that say what they mean (issue 25, items 5-7): truth is ``found``, ``Plan3D`` has a
 message, :func:`uavplan.nearest_free` against a scan of every cell, the radius's no_path
-message names the narrowest cell, and the map readers' errors name the argument."""
+message names the bottleneck, and the map readers' errors name the argument."""
 
 import os
 import sys
