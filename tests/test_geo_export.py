@@ -204,7 +204,8 @@ def _polyline_distance(p: np.ndarray, poly: np.ndarray) -> float:
     best = math.inf
     for a, b in zip(poly[:-1], poly[1:]):
         ab = b - a
-        t = 0.0 if not ab.any() else float(np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0))
+        square = float(ab @ ab)
+        t = 0.0 if square == 0.0 else float(np.clip((p - a) @ ab / square, 0.0, 1.0))
         best = min(best, float(np.linalg.norm(p - (a + t * ab))))
     return best
 

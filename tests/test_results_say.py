@@ -4,7 +4,6 @@ message names the bottleneck, and the map readers' errors name the argument."""
 
 import os
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +11,8 @@ import uavplan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
-from uavplan import maps, methods
+from uavplan import data, maps, methods
 
-ROS = Path(__file__).resolve().parents[1] / "notebooks" / "data" / "ros"
 
 
 def walled(shape=(10, 10)):
@@ -134,7 +132,7 @@ def test_an_end_too_close_points_to_nearest_free():
 
 def test_a_pgm_given_for_the_yaml_is_named():
     with pytest.raises(ValueError, match=r"yaml_path: .*depot\.pgm.*an image.*\.yaml"):
-        maps.load_ros_map(ROS / "depot.pgm")
+        maps.load_ros_map(data.path("depot.pgm"))
 
 
 def test_a_missing_movingai_map_names_the_argument_and_file(tmp_path):
@@ -148,7 +146,7 @@ def test_a_missing_movingai_map_names_the_argument_and_file(tmp_path):
 def test_the_ros_reader_says_which_extra_to_install(monkeypatch, module, package):
     monkeypatch.setitem(sys.modules, module, None)
     with pytest.raises(ImportError, match=rf"needs {package}: pip install 'uavplan\[ros\]'"):
-        maps.load_ros_map(ROS / "depot.yaml")
+        maps.load_ros_map(data.path("depot.yaml"))
 
 
 def test_the_maps_folder_message_says_where_it_looked(monkeypatch, tmp_path):

@@ -690,7 +690,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     status:     found
     ...
     0
-    >>> main(["plan", "notebooks/data/ros/depot.yaml", "--units", "m", "--start", "1.5,1.5",
+    >>> main(["plan", "python/uavplan/data/depot.yaml", "--units", "m", "--start", "1.5,1.5",
     ...       "--goal", "28,13.5", "--radius", "0.25"])  # doctest: +ELLIPSIS
     method:     shortest (jps)
     status:     found
