@@ -88,15 +88,14 @@ def _plan(args: argparse.Namespace) -> int:
     query = _checked(args, grid, frame)
     grid = _with_layers(args, grid, query.earth)
     result, waypoints, curve = _run_method(args, grid, query)
-    metres = (lambda cells: f" ({cells * query.metres.resolution:.4f} m)") if query.metres is not None else (lambda cells: "")
     print(f"method:     {args.method}" + (f" ({result.algorithm})" if hasattr(result, "algorithm") else ""))
     print(f"status:     {result.status}")
     if result.found:
         if hasattr(result, "cost"):
             print(f"cost:       {result.cost:.6f}")
-        print(f"length:     {result.length:.6f} cells" + metres(result.length))
+        print(f"length:     {result.length:.6f} cells" + _also_metres(result.length, query.metres))
         print(f"turning:    {result.turning_angle_deg:.1f} deg")
-        print(f"clearance:  {result.min_clearance:.4f} cells" + metres(result.min_clearance))
+        print(f"clearance:  {result.min_clearance:.4f} cells" + _also_metres(result.min_clearance, query.metres))
     elif getattr(result, "message", ""):
         print(f"message:    {result.message}")
     if hasattr(result, "expanded"):
@@ -110,6 +109,11 @@ def _plan(args: argparse.Namespace) -> int:
     if query.vehicle is not None:
         return _fly(args, query, frame, grid, waypoints, curve)
     return 0
+
+
+def _also_metres(cells: float, frame) -> str:
+    """`` (x m)`` of a distance in cells with ``--units m``, else nothing."""
+    return "" if frame is None else f" ({cells * frame.resolution:.4f} m)"
 
 
 def _checked(args: argparse.Namespace, grid, frame) -> _Query:
@@ -307,7 +311,9 @@ def _write_path(out: Path, grid, path, metres, title: str) -> None:
         matplotlib.use("Agg")
         from .plot import plot_path
 
-        ax = plot_path(grid, points, title=title)
+        from ._core import CostGrid
+
+        ax = plot_path(grid.occupancy if isinstance(grid, CostGrid) else grid, points, title=title)
         ax.figure.savefig(out, dpi=150, bbox_inches="tight")
         import matplotlib.pyplot as plt
 
