@@ -118,7 +118,7 @@ def test_no_merge_conflict_markers_are_committed():
     found = [
         f"{name}:{number}"
         for name in listed.stdout.splitlines()
-        if name.endswith((".py", ".rs", ".md", ".toml", ".rst", ".pyi", ".ipynb", ".txt"))
+        if name.endswith((".py", ".rs", ".md", ".toml", ".rst", ".pyi", ".ipynb", ".txt", ".csv", ".json", ".yaml", ".cfg"))
         and (root / name).is_file()
         for number, line in enumerate((root / name).read_text(encoding="utf-8", errors="replace").splitlines(), 1)
         if line.startswith(markers)
