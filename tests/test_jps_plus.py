@@ -117,6 +117,16 @@ def test_the_table_serves_its_own_rule_and_is_built_once():
     assert budget.status == "budget_exhausted" and budget.algorithm == "jps+"
 
 
+def test_auto_on_a_large_prepared_grid_runs_jps_plus_not_the_astar_probe():
+    """On grids of 2^22 cells and more "auto" tries A* before building bit tables; a grid with
+    its jump table has what JPS+ needs and runs it at once."""
+    g = uavplan.OccupancyGrid(np.zeros((2100, 2100), dtype=bool))
+    g.precompute_jumps()
+    r = uavplan.shortest_path(g, (0, 0), (2099, 1000))
+    assert r.algorithm == "jps+" and r.cost == pytest.approx(1099 + 1000 * 2**0.5, abs=1e-9)
+    assert r.expanded <= 2
+
+
 def test_the_table_is_never_used_for_other_cells():
     """The grid's cells never change after it is built (the array is copied), and every grid
     with other cells (inflate, with a radius, another OccupancyGrid of the same array) is a grid
@@ -185,4 +195,6 @@ def test_a_table_too_large_is_a_memory_error_and_the_grid_stays_usable():
     assert out.returncode == 0, out.stderr
     first, after = out.stdout.splitlines()
     assert first.startswith("MemoryError: out of memory: jump table: cannot allocate"), out.stdout
-    assert after.split()[1] == "jps" and float(after.split()[2]) == pytest.approx(10 * 2**0.5)
+    # No table was kept: the query runs what "auto" runs without one (A* first on a grid this
+    # large), at the right cost.
+    assert after.split()[1] in ("astar", "jps") and float(after.split()[2]) == pytest.approx(10 * 2**0.5)

@@ -68,8 +68,8 @@ fn scattered(grid: &OccupancyGrid) -> Result<bool> {
 
 const SCATTERED_CELLS: usize = 256;
 
-/// Padded cells from which `Auto` on a 2D grid whose bit tables are not built yet tries A*
-/// first (a 2048^2 grid builds its tables in a few milliseconds; a 20000^2 one takes seconds
+/// Padded cells from which `Auto` on a 2D grid whose bit tables are not built yet (nor a JPS+
+/// table for the rule) tries A* first (a 2048^2 grid builds its tables in a few milliseconds; a 20000^2 one takes seconds
 /// and a quarter of the grid's bytes).
 const PROBE_CELLS: usize = 1 << 22;
 /// The A* expansions of that try: one per `PROBE_SHARE` cells, about the time the tables take
@@ -184,6 +184,7 @@ pub fn shortest_path_with(
         && !weighted
         && grid.ndim() == 2
         && !grid.has_bit_tables()
+        && grid.jump_table(options.corner_cutting).is_none()
         && grid.cells().len() >= PROBE_CELLS
     {
         // Ski rental: A* first, for as many expansions as building the bit tables would cost.
