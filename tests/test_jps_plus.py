@@ -173,7 +173,7 @@ try:
     g.precompute_jumps()
 except MemoryError as e:
     print("MemoryError:", e)
-r = uavplan.shortest_path(g, (0, 0), (10, 10))
+r = uavplan.shortest_path(g, (0, 0), (10, 10), algorithm="jps")
 print("after:", r.algorithm, r.cost)
 """
 
