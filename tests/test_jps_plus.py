@@ -195,6 +195,5 @@ def test_a_table_too_large_is_a_memory_error_and_the_grid_stays_usable():
     assert out.returncode == 0, out.stderr
     first, after = out.stdout.splitlines()
     assert first.startswith("MemoryError: out of memory: jump table: cannot allocate"), out.stdout
-    # No table was kept: the query runs what "auto" runs without one (A* first on a grid this
-    # large), at the right cost.
-    assert after.split()[1] in ("astar", "jps") and float(after.split()[2]) == pytest.approx(10 * 2**0.5)
+    # No table was kept: "jps" runs online JPS, at the right cost.
+    assert after.split()[1] == "jps" and float(after.split()[2]) == pytest.approx(10 * 2**0.5)
