@@ -16,10 +16,12 @@ __all__ = [
     "bspline",
     "check_limits",
     "clearance",
+    "corridor",
     "cost_to_go",
     "fillet",
     "fusion_run",
     "line_of_sight",
+    "min_snap",
     "paper_terrain",
     "paper_terrain_points",
     "paper_terrain_surface",
@@ -299,6 +301,32 @@ def time_parametrize(
 def check_limits(
     path: npt.NDArray[np.float64], vehicle: _Limits, t: Optional[npt.NDArray[np.float64]] = None
 ) -> _Violations: ...
+
+# Corridors and minimum snap (uavplan.trajectory wraps these). Failures are (piece, kind, time,
+# value, bound).
+def corridor(
+    grid: _ArrayLike, path: npt.NDArray[np.float64], radius: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]: ...
+def min_snap(
+    path: npt.NDArray[np.float64],
+    vehicle: _Limits,
+    scale: tuple[float, float, float],
+    order: str,
+    durations: Optional[npt.NDArray[np.float64]] = None,
+    grid: Optional[_ArrayLike] = None,
+    radius: float = 0.0,
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    list[int],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    list[bool],
+    list[tuple[int, str, float, float, float]],
+    _Violations,
+    float,
+]: ...
 
 # Any-angle search (uavplan.theta_star wraps this).
 def theta_star(

@@ -377,3 +377,5 @@ def _metres(
             f"from the origin; accepted: sizes that keep every coordinate within +-{SPAN:g} m"
         )
     return cells, metres, scale
+
+from .trajectory import CertificateFailure, Corridor, PolyTrajectory, corridor, min_snap  # noqa: E402  (re-export)

@@ -8,9 +8,9 @@ use pyo3::types::PyTuple;
 
 /// The vehicle's limits as Python passes them: (max_speed, max_accel, max_climb_rate,
 /// max_descent_rate, max_lateral_accel or None, min_turn_radius or None, min_speed).
-type LimitTuple = (f64, f64, f64, f64, Option<f64>, Option<f64>, f64);
+pub(super) type LimitTuple = (f64, f64, f64, f64, Option<f64>, Option<f64>, f64);
 
-fn limits(l: LimitTuple) -> Limits {
+pub(super) fn limits(l: LimitTuple) -> Limits {
     Limits {
         max_speed: l.0,
         max_accel: l.1,
@@ -22,7 +22,7 @@ fn limits(l: LimitTuple) -> Limits {
     }
 }
 
-fn violations(v: &[Violation]) -> Vec<(usize, &'static str, f64, f64)> {
+pub(super) fn violations(v: &[Violation]) -> Vec<(usize, &'static str, f64, f64)> {
     v.iter()
         .map(|v| (v.index, v.kind.name(), v.value, v.bound))
         .collect()

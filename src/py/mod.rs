@@ -8,6 +8,7 @@ mod fusion;
 mod geometry;
 mod grid;
 mod interrupt;
+mod min_snap;
 mod path;
 mod search;
 mod shortest_path;
@@ -62,6 +63,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fusion::segment_clearances, m)?)?;
     m.add_function(wrap_pyfunction!(flight::time_parametrize, m)?)?;
     m.add_function(wrap_pyfunction!(flight::check_limits, m)?)?;
+    m.add_function(wrap_pyfunction!(min_snap::corridor, m)?)?;
+    m.add_function(wrap_pyfunction!(min_snap::min_snap, m)?)?;
     m.add_function(wrap_pyfunction!(theta_star::theta_star, m)?)?;
     m.add_function(wrap_pyfunction!(anya::anya, m)?)?;
     Ok(())
