@@ -194,7 +194,7 @@ def certify_part(size: int, holdout: int = 100) -> list[dict]:
             continue
         pruned = uavplan.postprocess.prune_floyd(grid, res.path, radius=radius)
         smooth = uavplan.postprocess.bspline(grid, pruned, radius=radius)
-        path = getattr(smooth, "path", smooth)
+        path = smooth.points
         t0 = time.perf_counter()
         tr = min_snap(path, QUAD, grid=grid, radius=radius, cell_size=3.0)
         times.append(time.perf_counter() - t0)

@@ -754,9 +754,28 @@ pub fn min_snap(
         if round == MAX_ROUNDS {
             break (coefficients, worst);
         }
+        // A piece whose limits fail is stretched, and its neighbours with it (the square root
+        // of its factor one piece away, the fourth root two away), so that neighbouring
+        // durations stay alike: uneven durations make the polynomial swing.
+        let factor: Vec<f64> = worst
+            .iter()
+            .map(|w| match w {
+                Some((FailureKind::Limit(_), .., s)) if !fixed => (s * 1.05).min(1.5),
+                _ => 1.0,
+            })
+            .collect();
+        let smoothed: Vec<f64> = (0..pieces.len())
+            .map(|i| {
+                let lo = i.saturating_sub(2);
+                let hi = (i + 2).min(pieces.len() - 1);
+                (lo..=hi)
+                    .map(|j| factor[j].powf(0.5f64.powi(i.abs_diff(j) as i32)))
+                    .fold(1.0, f64::max)
+            })
+            .collect();
         let mut next: Vec<Piece> = Vec::with_capacity(pieces.len());
         let mut changed = false;
-        for (p, w) in pieces.iter().zip(&worst) {
+        for ((p, w), &g) in pieces.iter().zip(&worst).zip(&smoothed) {
             match w {
                 Some((FailureKind::Outside, ..))
                     if pieces.len() < split_cap && distance(p.a, p.b) > MIN_SPLIT =>
@@ -775,9 +794,9 @@ pub fn min_snap(
                     }
                     changed = true;
                 }
-                Some((FailureKind::Limit(_), .., stretch)) if !fixed => {
+                _ if g > 1.0 => {
                     next.push(Piece {
-                        duration: p.duration * (stretch * 1.05).min(2.0),
+                        duration: p.duration * g,
                         ..p.clone()
                     });
                     changed = true;
