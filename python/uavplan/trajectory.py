@@ -11,6 +11,7 @@ corridors"). Both are re-exported by :mod:`uavplan.flight`.
 """
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Optional
@@ -24,6 +25,13 @@ if TYPE_CHECKING:
     from .flight import LimitViolation, Trajectory, Vehicle
 
 __all__ = ["CertificateFailure", "Corridor", "PolyTrajectory", "corridor", "min_snap"]
+
+
+def _flight() -> Any:
+    """:mod:`uavplan.flight`, looked up when called: it re-exports this module, so importing it
+    here at load time would be an import cycle (the lead may move Vehicle, Trajectory and
+    LimitViolation to a module of their own to drop this)."""
+    return importlib.import_module(".flight", __package__)
 
 
 def _radius(radius: Any) -> float:
@@ -327,8 +335,7 @@ class PolyTrajectory:
         >>> tr.t.tolist(), tr.position[-1].tolist(), float(tr.speed[0])
         ([0.0, 0.5, 1.0, 1.5, 2.0], [4.0, 0.0, 0.0], 0.0)
         """
-        from .flight import LimitViolation, Trajectory
-
+        flight = _flight()
         step = positive("dt", dt)
         end = self.duration
         if end / step > 2e7:
@@ -341,9 +348,10 @@ class PolyTrajectory:
         d = len(self.scale)
         first = np.searchsorted(t, self.breaks[:-1])
         violations = tuple(
-            LimitViolation(int(min(first[v.index], len(t) - 1)), v.limit, v.value, v.bound) for v in self.violations
+            flight.LimitViolation(int(min(first[v.index], len(t) - 1)), v.limit, v.value, v.bound)
+            for v in self.violations
         )
-        return Trajectory(
+        return flight.Trajectory(
             t=frozen(t),
             position=frozen(position),
             cells=frozen(position[:, :d] / self.scale),
@@ -448,12 +456,11 @@ def min_snap(
     >>> tr.certified, tr.failures, len(tr.durations) > 2      # pieces split to stay in the boxes
     (True, (), True)
     """
-    from .flight import LimitViolation, _metres, _vehicle
-
-    vehicle = _vehicle(vehicle)
+    flight = _flight()
+    vehicle = flight._vehicle(vehicle)
     kind = choice("order", order, ("snap", "jerk"))
     r = _radius(radius)
-    cells, _, scale = _metres(path, cell_size, vertical_cell)
+    cells, _, scale = flight._metres(path, cell_size, vertical_cell)
     g = None
     if grid is not None:
         g = occupancy(grid, cells.shape[1], "min_snap")
@@ -487,7 +494,7 @@ def min_snap(
         upper=frozen(upper),
         piece_certified=frozen(np.asarray(certified, dtype=bool)),
         failures=tuple(CertificateFailure(*f) for f in failures),
-        violations=tuple(LimitViolation(*v) for v in violations),
+        violations=tuple(flight.LimitViolation(*v) for v in violations),
         length=float(length),
         order=kind,
         vehicle=vehicle,
