@@ -164,36 +164,34 @@ pub fn segment_box(grid: &OccupancyGrid, a: [f64; 3], b: [f64; 3], radius: f64) 
     seed_box(grid, a, b, radius).map(|s| grow(grid, s))
 }
 
-/// The pieces of a segment and their boxes, `(start, box)` in order; or the point where none
-/// holds it.
-pub type Cover = std::result::Result<Vec<([f64; 3], FreeBox)>, [f64; 3]>;
-
 /// The segment `a`-`b` cut in halves until every piece has a box: `(start, box)` of each piece
-/// in order, or the midpoint of a piece shorter than `MIN_SPLIT` that none holds.
+/// in order; a piece shorter than `shortest` (cells) that no box holds has none (consecutive
+/// ones merged).
 pub fn cover_segment(
     grid: &OccupancyGrid,
     a: [f64; 3],
     b: [f64; 3],
     radius: f64,
+    shortest: f64,
     stop: &Interrupt,
-) -> Result<Cover> {
-    let mut out = Vec::new();
+) -> Result<Vec<([f64; 3], Option<FreeBox>)>> {
+    let mut out: Vec<([f64; 3], Option<FreeBox>)> = Vec::new();
     let mut todo = vec![(a, b)];
     while let Some((p, q)) = todo.pop() {
         stop.check()?;
-        if let Some(found) = segment_box(grid, p, q, radius) {
-            memory::push("corridor boxes", &mut out, (p, found))?;
+        let found = segment_box(grid, p, q, radius);
+        let len = (0..3).map(|i| (q[i] - p[i]).powi(2)).sum::<f64>().sqrt();
+        if found.is_some() || len < shortest {
+            if !(found.is_none() && out.last().is_some_and(|l| l.1.is_none())) {
+                memory::push("corridor boxes", &mut out, (p, found))?;
+            }
             continue;
         }
         let mid = [0, 1, 2].map(|i| 0.5 * (p[i] + q[i]));
-        let len = (0..3).map(|i| (q[i] - p[i]).powi(2)).sum::<f64>().sqrt();
-        if len < MIN_SPLIT {
-            return Ok(Err(mid));
-        }
         todo.push((mid, q));
         todo.push((p, mid));
     }
-    Ok(Ok(out))
+    Ok(out)
 }
 
 /// The corridor of `path` (cell units) at `radius` (cells): every segment covered by boxes, in
@@ -235,15 +233,11 @@ pub fn corridor(
         segment: Vec::new(),
     };
     for (k, w) in path.windows(2).enumerate() {
-        match cover_segment(grid, w[0], w[1], radius, stop)? {
-            Ok(pieces) => {
-                for (start, found) in pieces {
-                    memory::push("corridor waypoints", &mut c.waypoints, start)?;
-                    memory::push("corridor boxes", &mut c.boxes, found)?;
-                    memory::push("corridor segments", &mut c.segment, k)?;
-                }
-            }
-            Err(p) => {
+        let cover = cover_segment(grid, w[0], w[1], radius, MIN_SPLIT, stop)?;
+        for (j, &(start, found)) in cover.iter().enumerate() {
+            let Some(found) = found else {
+                let end = cover.get(j + 1).map_or(w[1], |n| n.0);
+                let p = [0, 1, 2].map(|i| 0.5 * (start[i] + end[i]));
                 return Err(invalid!(
                     "path: segment {k} ({:?} to {:?}) has no free box at radius {radius} near {:?}: it comes \
                      within {radius} of a blocked cell or the border, or passes an obstacle's corner closer \
@@ -251,8 +245,11 @@ pub fn corridor(
                     &w[0][..nd],
                     &w[1][..nd],
                     &p[..nd]
-                ))
-            }
+                ));
+            };
+            memory::push("corridor waypoints", &mut c.waypoints, start)?;
+            memory::push("corridor boxes", &mut c.boxes, found)?;
+            memory::push("corridor segments", &mut c.segment, k)?;
         }
     }
     memory::push("corridor waypoints", &mut c.waypoints, path[path.len() - 1])?;

@@ -12,6 +12,7 @@
 use super::corridor::{cover_segment, segment_box, FreeBox, MIN_SPLIT};
 use super::speed_profile::{LimitKind, Limits, Violation};
 use crate::error::Result;
+use crate::grid::clearance::RELATIVE_ROUNDING;
 use crate::grid::OccupancyGrid;
 use crate::interrupt::Interrupt;
 use crate::invalid;
@@ -53,6 +54,10 @@ pub const MAX_ROUNDS: usize = 24;
 
 /// Halvings of a piece's Bezier curve (de Casteljau) tried before its certificate fails.
 pub const MAX_SUBDIVISION: usize = 6;
+
+/// The length (cells) down to which a segment is halved in search of boxes; a shorter piece
+/// that none holds is flown without one and reported (`FailureKind::NoBox`).
+pub const NO_BOX_PIECE: f64 = 0.25;
 
 /// Samples a piece is checked at for `violations` (besides its end).
 pub const CHECK_SAMPLES: usize = 32;
@@ -371,8 +376,14 @@ impl Certifier<'_> {
     }
 
     /// How far (cells) the farthest control point lies outside `region`, 0 if all are in it.
+    ///
+    /// For `radius > 0` a control point within `radius * RELATIVE_ROUNDING / sqrt(3)` of the
+    /// region counts as in it: its clearance is then at least `radius (1 - RELATIVE_ROUNDING)`,
+    /// what `clearance::meets_radius` accepts (control points on a face, where a waypoint keeps
+    /// exactly the radius, round either way).
     fn outside(&self, p: &[[f64; 3]], region: &FreeBox) -> f64 {
         let (lo, hi) = region.region(self.radius, self.ndim);
+        let slack = self.radius * RELATIVE_ROUNDING / 3f64.sqrt();
         let mut worst = 0.0f64;
         for q in p {
             let cell = [0, 1, 2].map(|d| q[d] / self.scale[d]);
@@ -380,7 +391,9 @@ impl Certifier<'_> {
                 let gap = (0..self.ndim)
                     .map(|d| (lo[d] - cell[d]).max(cell[d] - hi[d]))
                     .fold(0.0, f64::max);
-                worst = worst.max(gap.max(f64::MIN_POSITIVE));
+                if gap > slack || self.radius == 0.0 {
+                    worst = worst.max(gap.max(f64::MIN_POSITIVE));
+                }
             }
         }
         worst
@@ -701,27 +714,23 @@ pub fn min_snap(
             memory::push("min_snap pieces", &mut pieces, whole)?;
             continue;
         };
-        match cover_segment(keep.grid, w[0], w[1], keep.radius, stop)? {
-            Ok(cover) => {
-                let len = distance(w[0], w[1]);
-                for (j, &(start, region)) in cover.iter().enumerate() {
-                    let end = cover.get(j + 1).map_or(w[1], |n| n.0);
-                    let share = if len > 0.0 {
-                        distance(start, end) / len
-                    } else {
-                        1.0
-                    };
-                    let piece = Piece {
-                        a: start,
-                        b: end,
-                        region: Some(region),
-                        duration: given[k] * share,
-                        ..whole
-                    };
-                    memory::push("min_snap pieces", &mut pieces, piece)?;
-                }
-            }
-            Err(_) => memory::push("min_snap pieces", &mut pieces, whole)?,
+        let cover = cover_segment(keep.grid, w[0], w[1], keep.radius, NO_BOX_PIECE, stop)?;
+        let len = distance(w[0], w[1]);
+        for (j, &(start, region)) in cover.iter().enumerate() {
+            let end = cover.get(j + 1).map_or(w[1], |n| n.0);
+            let share = if len > 0.0 {
+                distance(start, end) / len
+            } else {
+                1.0
+            };
+            let piece = Piece {
+                a: start,
+                b: end,
+                region,
+                duration: given[k] * share,
+                ..whole
+            };
+            memory::push("min_snap pieces", &mut pieces, piece)?;
         }
     }
     let certifier = Certifier {
