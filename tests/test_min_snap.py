@@ -187,7 +187,9 @@ def random_grid(data, d: int) -> np.ndarray:
     return rng.random(shape) < data.draw(st.sampled_from([0.1, 0.2, 0.3]))
 
 
-def planned(data, d: int, radius: float):
+def planned(data, d: int, radii: tuple[float, ...]):
+    """A radius drawn from ``radii``, a random grid and an A* path at that radius (pruned or not)."""
+    radius = data.draw(st.sampled_from(radii))
     grid = random_grid(data, d)
     free = np.argwhere(~grid)
     assume(len(free) >= 2)
@@ -199,15 +201,14 @@ def planned(data, d: int, radius: float):
     if data.draw(st.booleans()):
         path = uavplan.postprocess.prune_floyd(grid, path, radius=radius)
         path = getattr(path, "path", path)
-    return grid, np.asarray(path, dtype=float)
+    return radius, grid, np.asarray(path, dtype=float)
 
 
 @pytest.mark.parametrize("d", [2, 3])
 @given(data=st.data())
 @SETTINGS
 def test_corridor_boxes_are_free_and_overlap(d, data):
-    radius = data.draw(st.sampled_from([0.0, 0.2, 0.45]))
-    grid, path = planned(data, d, radius)
+    radius, grid, path = planned(data, d, (0.0, 0.2, 0.45))
     try:
         c = corridor(grid, path, radius=radius)
     except ValueError as e:
@@ -240,8 +241,7 @@ def test_corridor_boxes_are_free_and_overlap(d, data):
 @given(data=st.data())
 @SETTINGS
 def test_certified_corridor_trajectories_hold_by_brute_force(d, data):
-    radius = data.draw(st.sampled_from([0.0, 0.25, 0.45]))
-    grid, path = planned(data, d, radius)
+    radius, grid, path = planned(data, d, (0.0, 0.25, 0.45))
     cell = np.array([2.0] * d) if d == 2 else np.array([2.0, 2.0, 1.0])
     tr = min_snap(path, QUAD, grid=grid, radius=radius, cell_size=2.0, vertical_cell=1.0 if d == 3 else None)
     if tr.certified:
