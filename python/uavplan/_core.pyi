@@ -8,6 +8,7 @@ from typing_extensions import TypeAlias
 
 __all__ = [
     "CostGrid",
+    "JumpTable",
     "OccupancyGrid",
     "aco",
     "anya",
@@ -40,6 +41,7 @@ __all__ = [
     "time_parametrize",
     "turning_angle",
     "validate_fusion_config",
+    "widest_bottleneck",
 ]
 
 _ArrayLike: TypeAlias = Any
@@ -66,6 +68,20 @@ class OccupancyGrid:
     def __array__(self, dtype: Any = None, copy: Optional[bool] = None) -> np.ndarray: ...
     def inflate(self, radius: float) -> OccupancyGrid: ...
     def with_heights(self, min_agl: Optional[float] = None, ceiling: Optional[float] = None) -> OccupancyGrid: ...
+    def precompute_jumps(self, *, corner_cutting: bool = False) -> JumpTable: ...
+
+@final
+class JumpTable:
+    """The JPS+ jump table ``OccupancyGrid.precompute_jumps`` built for one corner rule: the rule,
+    the build time in seconds and the bytes held. The full docstring is the compiled class's
+    (src/py/grid.rs)."""
+
+    @property
+    def corner_cutting(self) -> bool: ...
+    @property
+    def build_s(self) -> float: ...
+    @property
+    def bytes(self) -> int: ...
 
 @final
 class CostGrid:
@@ -170,6 +186,9 @@ def shortest_path_many(
 def line_of_sight(grid: _ArrayLike, a: Sequence[float], b: Sequence[float], corner_cutting: bool = False) -> bool: ...
 def clearance(grid: _ArrayLike, path: npt.NDArray[np.float64], cap: Optional[float] = None) -> float: ...
 def nearest_free(grid: _ArrayLike, cell: Sequence[int], radius: float = 0.0) -> Optional[list[int]]: ...
+def widest_bottleneck(
+    grid: _ArrayLike, start: Sequence[int], goal: Sequence[int], cap: float
+) -> Optional[tuple[float, list[int]]]: ...
 def path_length(path: npt.NDArray[np.float64]) -> float: ...
 def turning_angle(path: npt.NDArray[np.float64]) -> float: ...
 def squared_distance_to_obstacles(grid: _ArrayLike) -> npt.NDArray[np.float32]: ...

@@ -277,7 +277,14 @@ def shortest_path(
         is a jump point and A* is faster), else A*; on a 2D CostGrid whose costs are all > 0
         weighted jump-point search (after JPSW, Carlson et al., AAAI 2023; exact under both
         corner rules and both models); A* on a 3D CostGrid or one with a zero cost, with a
-        ``connectivity`` below 8 (26) and with several goals. All are exact.
+        ``connectivity`` below 8 (26) and with several goals. On a 2D grid of about 2048² cells
+        or more whose bit tables are not built yet, ``"auto"`` first runs A* for about what
+        building them costs (one expansion per 64 cells) and answers with it when that is enough
+        (``algorithm == "astar"``), so a short query on a huge grid costs what it explores; a
+        longer one builds the tables (kept with an :class:`OccupancyGrid`) and runs JPS. All are
+        exact. On an :class:`OccupancyGrid` whose :meth:`~OccupancyGrid.precompute_jumps` built
+        the table for the corner rule, ``"auto"`` and ``"jps"`` in 2D run JPS+ on it
+        (``algorithm`` of the result ``"jps+"``).
     max_expansions : int, optional
         Budget of expanded nodes (for JPS: expanded jump points); reaching it gives status
         ``"budget_exhausted"``.
@@ -466,21 +473,14 @@ def _why(raw: tuple, grid: Any, start: Any, goal: Any, radius: float, options: d
         return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}"
     free = _core.search(grid, start, goal, **{**options, "max_expansions": None})
     if free[0] == "found":
-        where, clear = _narrowest(_walls(grid), free[1])
+        clear, where = _core.widest_bottleneck(_walls(grid), start, free[1][-1], radius)
         return (
             f"radius={radius} blocked it: the goal {tuple(goal)} is reachable at radius 0 (cost {free[2]:.6g}), "
-            f"but every way passes closer than {radius} cells to an obstacle or the grid's border; the shortest way "
-            f"at radius 0 is narrowest at cell {where}, clearance {clear:.4g} cells (radius and clearance are in cells)"
+            f"but every way passes closer than {radius} cells to an obstacle or the grid's border; the widest way's "
+            f"bottleneck is cell {tuple(where)}, clearance {clear:.4g} cells (the largest radius that reaches the goal; "
+            "radius and clearance are in cells)"
         )
     return f"the goal {tuple(goal)} is not reachable from the start {tuple(start)}, even at radius 0"
-
-
-def _narrowest(grid: Any, path: np.ndarray) -> tuple[tuple[int, ...], float]:
-    """The cell of a grid path with the least clearance and that clearance (cells): where a
-    radius stops the path (a move keeps the least clearance of its cells, module radius.rs)."""
-    clear = [_core.clearance(grid, np.asarray([p], dtype=np.float64)) for p in path]
-    k = int(np.argmin(clear))
-    return tuple(int(v) for v in path[k]), float(clear[k])
 
 
 def cost_to_go(

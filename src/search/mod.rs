@@ -2,10 +2,12 @@
 //! cost grids), cost-to-go fields, and the status vocabulary every planner reports in.
 mod anya;
 mod astar;
+pub mod bottleneck;
 mod cost_to_go;
 pub mod heuristic;
 mod jps;
 mod jps3d;
+mod jps_plus;
 mod jpsw;
 pub mod neighborhood;
 mod open_list;
@@ -22,6 +24,7 @@ pub use cost_to_go::{cost_to_go, FieldOptions};
 pub use heuristic::Heuristic;
 pub use jps::{jps, JumpOptions, JumpOutcome};
 pub use jps3d::jps3d;
+pub use jps_plus::{jps_plus, JumpTable};
 pub use jpsw::jpsw;
 pub use neighborhood::Neighborhood;
 pub use radius::RadiusGrid;
