@@ -325,7 +325,7 @@ pub fn inflate_to_squares(
 /// (even where `s * s` underflows to 0), `v >= 1` never for `s <= 1`; else `s^2 = p + e` exactly
 /// with `p = s * s` and `e` its error by a fused multiply-add, and `v - p` is exact where it
 /// decides (Sterbenz: `p / 2 <= v <= 2 p`).
-fn below_square(v: u32, s: f64) -> bool {
+pub(crate) fn below_square(v: u32, s: f64) -> bool {
     if v == 0 {
         return s > 0.0;
     }
