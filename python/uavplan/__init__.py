@@ -15,6 +15,7 @@ from . import baselines, costs, experiments, maps, methods, metrics, postprocess
 from ._core import CostGrid, OccupancyGrid
 from .maps import terrain
 from .methods import fusion
+from .replan import Replanner
 from .result import PlanResult, Status
 from .search import (
     ALGORITHMS,
@@ -38,6 +39,7 @@ __all__ = [
     "HEURISTICS",
     "OccupancyGrid",
     "PlanResult",
+    "Replanner",
     "Status",
     "astar",
     "astar_many",

@@ -195,3 +195,29 @@ def points(what: str, value: Any) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] not in (2, 3):
         raise ValueError(f"{what}: expected an (N, 2) or (N, 3) array of points, got shape {arr.shape}")
     return np.ascontiguousarray(arr)
+
+
+def cell_rows(what: str, value: Any, ndim: int) -> np.ndarray:
+    """``value`` as a C-contiguous (k, ``ndim``) int64 array of cells: one cell, or a sequence or
+    array of them (integers only; bools and floats are a TypeError)."""
+    arr = np.asarray(unmasked(what, value))
+    if arr.dtype.kind == "O" or (arr.size and arr.dtype.kind not in "iu"):
+        raise TypeError(f"{what}: cells must be integers, got an array of {arr.dtype}")
+    if arr.ndim == 1 and arr.size == ndim:
+        arr = arr.reshape(1, ndim)
+    elif arr.size == 0:
+        arr = arr.reshape(0, ndim)
+    if arr.ndim != 2 or arr.shape[1] != ndim:
+        raise ValueError(f"{what}: expected a cell or a (k, {ndim}) array of cells, got shape {arr.shape}")
+    return np.ascontiguousarray(arr, dtype=np.int64)
+
+
+def values_for(what: str, value: Any, count: int) -> np.ndarray:
+    """``value`` as a C-contiguous (``count``,) float64 array: one value per cell, or one value
+    for all of them (bools read as 0/1)."""
+    arr = floats(what, np.asarray(unmasked(what, value), dtype=float) if isinstance(value, (bool, np.bool_)) else value)
+    if arr.ndim == 0:
+        arr = np.full(count, float(arr))
+    if arr.shape != (count,):
+        raise ValueError(f"{what}: expected one value or {count} values (one per cell), got shape {arr.shape}")
+    return np.ascontiguousarray(arr)

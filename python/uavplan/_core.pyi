@@ -9,6 +9,7 @@ from typing_extensions import TypeAlias
 __all__ = [
     "CostGrid",
     "OccupancyGrid",
+    "Replanner",
     "aco",
     "anya",
     "apf_field",
@@ -321,3 +322,31 @@ def anya(
     corner_cutting: bool = False,
     max_expansions: Optional[int] = None,
 ) -> tuple[str, npt.NDArray[np.float64], float, int, int, float, float]: ...
+
+@final
+class Replanner:
+    """D* Lite's search state on its own copy of a map (src/py/replanner.rs); the public class is
+    uavplan.Replanner."""
+
+    def __new__(
+        cls,
+        grid: _ArrayLike,
+        start: Sequence[int],
+        goal: Sequence[int],
+        *,
+        connectivity: Optional[int] = None,
+        corner_cutting: bool = False,
+        radius: float = 0.0,
+    ) -> Replanner: ...
+    # (the outcome as search returns it, "start" / "goal" when that end is blocked, else None)
+    def plan(self) -> tuple[_RawResult, Optional[str]]: ...
+    def update(self, cells: npt.NDArray[np.int64], values: npt.NDArray[np.float64]) -> None: ...
+    def move_to(self, cell: Sequence[int]) -> None: ...
+    def set_goal(self, cell: Sequence[int]) -> None: ...
+    # (last_expanded, last_elapsed_s, total_expanded, total_elapsed_s, plans)
+    @property
+    def stats(self) -> tuple[int, float, int, float, int]: ...
+    @property
+    def ends(self) -> tuple[list[int], list[int]]: ...
+    @property
+    def occupancy(self) -> OccupancyGrid: ...

@@ -9,6 +9,7 @@ mod geometry;
 mod grid;
 mod interrupt;
 mod path;
+mod replanner;
 mod search;
 mod shortest_path;
 mod terrain3d;
@@ -33,6 +34,7 @@ impl From<CoreError> for PyErr {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
     m.add_class::<cost_grid::PyCostGrid>()?;
+    m.add_class::<replanner::PyReplanner>()?;
     m.add_function(wrap_pyfunction!(search::cost_to_go, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::search_many, m)?)?;
