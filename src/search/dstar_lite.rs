@@ -164,6 +164,24 @@ fn key_cmp(a: (f64, f64), b: (f64, f64)) -> Ordering {
     a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
 }
 
+/// Relative slack of the stopping test: rounding in the sums of k1 (costs, h and km added in
+/// different orders) is far below it.
+const KEY_SLACK: f64 = 1e-10;
+
+/// D* Lite's stopping test on the least queued key `top` and the start's key: `top` is not
+/// below it. In exact arithmetic a cell on an optimal path ties the start's k1 (h is exact on
+/// open ground) and is expanded before the start by its smaller k2; rounding can lift such a
+/// k1 a few ulps above the start's, so every k1 within `KEY_SLACK` of the start's is expanded
+/// (the cells exact arithmetic expands, and those rounding put beside them).
+#[inline]
+fn settled(top: (f64, f64), start: (f64, f64)) -> bool {
+    if start.0.is_finite() {
+        top.0 > start.0 + KEY_SLACK * start.0.abs()
+    } else {
+        key_cmp(top, start) != Ordering::Less
+    }
+}
+
 /// How moves are priced: their length, or a cost model over the cells' costs (padded storage,
 /// `inf` = blocked), as `MoveCosts`.
 #[derive(Debug)]
@@ -576,7 +594,7 @@ impl DStarLite {
         let mut expanded = 0u64;
         while let Some(top) = self.top() {
             let s = self.records.get(self.start);
-            if key_cmp(top.key(), self.key(self.start, s)) != Ordering::Less && s.rhs <= s.g {
+            if settled(top.key(), self.key(self.start, s)) && s.rhs <= s.g {
                 break;
             }
             expanded += 1;
@@ -768,8 +786,8 @@ impl DStarLite {
         }
         self.recover(stop)?;
         self.stale = true;
-        // The cells whose moves may have changed: those whose cost changed while they stay
-        // free, and those whose planning flag changed.
+        // The cells whose moves may have changed: those whose cost changed, and those whose
+        // planning flag changed (a cell given twice may end as it was, its cost not).
         let mut touched: Vec<usize> = Vec::new();
         let mut walls_changed: Vec<(usize, bool)> = Vec::new();
         for &(idx, v) in &targets {
@@ -782,9 +800,7 @@ impl DStarLite {
                         self.scale = v;
                         self.rekey();
                     }
-                    if !blocked && !wall && self.planning[idx] == 0 {
-                        memory::push("replanner update", &mut touched, idx)?;
-                    }
+                    memory::push("replanner update", &mut touched, idx)?;
                 }
             }
             if wall != blocked {
@@ -1015,6 +1031,20 @@ mod tests {
     use crate::rng::Rng;
     use crate::search::{MoveCosts, RadiusGrid, SearchOptions, Workspace};
 
+    /// D* Lite's invariants: every cell's rhs is its best successor's (the goal's 0), and the
+    /// queue holds exactly the inconsistent cells.
+    fn invariants_hold(d: &DStarLite) -> bool {
+        (0..d.planning.len()).filter(|&i| d.interior(i)).all(|i| {
+            let r = d.records.get(i);
+            let rhs = if i == d.goal {
+                0.0
+            } else {
+                d.best_successor(i).0
+            };
+            r.rhs == rhs && (r.g != r.rhs) == (r.stamp != 0)
+        })
+    }
+
     /// A fresh optimal search on the replanner's current map (its walls, its costs).
     fn fresh(
         d: &DStarLite,
@@ -1105,7 +1135,9 @@ mod tests {
             _ => DStarLite::new(&grid, &s, &g, &options, &never).unwrap(),
         };
         for step in 0..60 {
+            assert!(invariants_hold(&d), "seed {seed} step {step}");
             let plan = d.plan(&never).unwrap();
+            assert!(invariants_hold(&d), "seed {seed} step {step}");
             let costs = match &d.pricing {
                 Pricing::Cells(c, m) => Some((c.as_slice(), *m)),
                 Pricing::Length => None,
@@ -1165,6 +1197,15 @@ mod tests {
                         } else {
                             (rng.next_u64() % 2) as f64
                         };
+                        if rng.next_u64().is_multiple_of(4) {
+                            // The same cell twice, ending where it began: its cost may not.
+                            cells.push(c.clone());
+                            values.push(if with_costs.is_some() {
+                                f64::INFINITY
+                            } else {
+                                1.0 - v
+                            });
+                        }
                         cells.push(c);
                         values.push(v);
                     }
