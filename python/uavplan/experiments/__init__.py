@@ -11,10 +11,11 @@
   Anya's shortest length and OMPL's planners beside methods 1 and 3.
 - :mod:`.mission`: beyond the paper, from a ROS map or an OctoMap to mission files.
 - :mod:`.risk`: beyond the paper, ground risk against path length on a cost grid.
+- :mod:`.unknown`: beyond the paper, the flight into the unknown (D* Lite against A* and JPS).
 - :mod:`.table`: the :class:`Table` every experiment returns, run settings, progress;
   :mod:`.claims`: the paper's claims and their verdicts; :mod:`.runner`: the runner.
 """
-from . import baselines, claims, method1, method2, method3, mission, risk, runner, table
+from . import baselines, claims, method1, method2, method3, mission, risk, runner, table, unknown
 from .claims import Claim, claims_markdown, load_claims, verdict
 from .method1 import ablation, best_of, statistics, table1, table2, table3
 from .method2 import table4, table5, table6, table7
@@ -58,5 +59,6 @@ __all__ = [
     "table9",
     "table10",
     "table11",
+    "unknown",
     "verdict",
 ]

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Literal, Optional, Union
 
-from . import baselines, method1, method2, method3, risk
+from . import baselines, method1, method2, method3, risk, unknown
 from .claims import Claim, stability, stability_markdown
 from .table import Report, Settings, report_directory
 
@@ -31,12 +31,14 @@ __all__ = ["GROUPS", "REPORTS", "ReportRun", "Reproduction", "reproduce", "repro
 # beyond the paper, method by method, then the baselines beyond the paper's comparisons.
 _ALL = method1.REPORTS + method2.REPORTS + method3.REPORTS
 #: Every report of ``uavplan reproduce``, in the order ``"all"`` runs them: Tables 1-11, then the
-#: studies beyond the paper, then the baselines, then the risk trade-off.
+#: studies beyond the paper, then the baselines, then the risk trade-off, then the flight into
+#: the unknown.
 REPORTS: tuple[Report, ...] = (
     tuple(r for r in _ALL if r.name.isdigit())
     + tuple(r for r in _ALL if not r.name.isdigit())
     + baselines.REPORTS
     + risk.REPORTS
+    + unknown.REPORTS
 )
 #: Names that request several reports at once (``--tables baselines``).
 GROUPS: dict[str, tuple[str, ...]] = {"baselines": tuple(r.name for r in baselines.REPORTS)}

@@ -195,8 +195,9 @@ def _maps(settings: Settings) -> list[tuple[str, np.ndarray, tuple, tuple]]:
     if directory is not None:
         for name in _MOVINGAI_QUICK if settings.quick else _MOVINGAI:
             path = Path(directory) / "2d" / f"{name}.map"
-            if path.exists():
-                scenario = max(load_movingai_scenarios(f"{path}.scen"), key=lambda s: s.optimal)
+            scenarios = sorted(path.parent.glob(f"{name}*.scen"))
+            if path.exists() and scenarios:
+                scenario = max(load_movingai_scenarios(scenarios[0]), key=lambda s: s.optimal)
                 out.append((name, load_movingai(path), scenario.start, scenario.goal))
     try:
         from .. import data

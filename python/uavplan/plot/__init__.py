@@ -6,6 +6,7 @@ the functions that draw, never when uavplan is imported.
 - :mod:`.method2`: the fusion's flights among moving obstacles, and their animation.
 - :mod:`.method3`: the 3D terrain with the planners' paths.
 - :mod:`.flight`: a mission on its map and its trajectory's speed profile.
+- :mod:`.unknown`: the flight into the unknown over the map as revealed.
 """
 from . import flight, method1, method2, method3
 from .method1 import five_directions_figure, maps_figure, plot_five_directions, plot_map
