@@ -30,7 +30,7 @@ import numpy as np
 from .._core import OccupancyGrid
 from ..replan import Replanner
 from ..search import astar, shortest_path
-from .table import Output, Report, Settings, Size, Table, run_all
+from .table import Output, Report, Settings, Table, run_all
 
 __all__ = ["PLANNERS", "RANGES", "REPORTS", "fly", "reveal_offsets"]
 
@@ -232,7 +232,7 @@ def _report(settings: Settings, cache: dict) -> Output:
         replans = f["seconds"][1:] or f["seconds"]
         expanded = f["expanded"][1:] or f["expanded"]
         rows.append((
-            f["map"], Size(*f["shape"]), f["range"], f["planner"], f["reached"], f["steps"], f["flown"], f["optimum"],
+            f["map"], "x".join(str(n) for n in f["shape"]), f["range"], f["planner"], f["reached"], f["steps"], f["flown"], f["optimum"],
             100 * (f["flown"] / f["optimum"] - 1) if f["reached"] else math.nan, f["replans"],
             float(np.mean(expanded)), 1e3 * float(np.mean(replans)), 1e3 * float(np.percentile(replans, 99)),
             float(np.sum(f["seconds"])),
