@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 import uavplan
-from uavplan.experiments.unknown import reveal_offsets
+from uavplan.experiments.unknown import reveal, reveal_offsets
 from uavplan.maps import load_movingai, load_movingai_scenarios, movingai_dir, paper_3d, paper_3d_queries
 
 HERE = Path(__file__).resolve().parent
@@ -35,7 +35,6 @@ HERE = Path(__file__).resolve().parent
 def shadowed_flight(truth, start, goal, sensor_range):
     """The Replanner's flight, with A* and JPS from scratch at every replan; per-replan records."""
     known = np.zeros_like(truth)
-    shape = np.array(truth.shape)
     offsets = reveal_offsets(sensor_range, truth.ndim)
     position = tuple(start)
     rp = uavplan.Replanner(known, position, goal)
@@ -43,11 +42,7 @@ def shadowed_flight(truth, start, goal, sensor_range):
     path = None
     steps = 0
     while position != tuple(goal) and steps < 4 * truth.size:
-        cells = np.array(position) + offsets
-        cells = cells[((cells >= 0) & (cells < shape)).all(axis=1)]
-        index = tuple(cells.T)
-        changed = cells[known[index] != truth[index]]
-        known[index] = truth[index]
+        changed = reveal(known, truth, position, offsets)
         if len(changed) or path is None:
             clock = time.perf_counter()
             rp.update(changed, truth[tuple(changed.T)])

@@ -99,19 +99,18 @@ class ReplanMachine(RuleBasedStateMachine):
         self.start = tuple(int(v) for v in self.last.path[1])
         self.rp.move_to(self.start)
 
-    @rule()
-    def jump(self):
+    @precondition(lambda self: len(self.valid_cells()) > 0)
+    @rule(goal=st.booleans())
+    def jump(self, goal):
+        """The start (``move_to``) or the goal (``set_goal``) to any valid cell."""
         ends = self.valid_cells()
-        if len(ends):
-            self.start = tuple(int(v) for v in ends[self.rng.integers(len(ends))])
-            self.rp.move_to(self.start)
-
-    @rule()
-    def new_goal(self):
-        ends = self.valid_cells()
-        if len(ends):
-            self.goal = tuple(int(v) for v in ends[self.rng.integers(len(ends))])
-            self.rp.set_goal(self.goal)
+        cell = tuple(int(v) for v in ends[self.rng.integers(len(ends))])
+        if goal:
+            self.goal = cell
+            self.rp.set_goal(cell)
+        else:
+            self.start = cell
+            self.rp.move_to(cell)
 
     @invariant()
     def equals_a_fresh_search(self):

@@ -227,15 +227,8 @@ class Replanner:
         self._core.move_to(cell("cell", cell_))
 
     def set_goal(self, cell_: Sequence[int]) -> None:
-        """A new goal: the search starts afresh (its values are costs to the goal).
-
-        Raises
-        ------
-        ValueError
-            If the cell is blocked (or closer than the radius to an obstacle) on the current map.
-        IndexError
-            If it lies outside the grid.
-        """
+        """A new goal: the search starts afresh (its values are costs to the goal). Raises as
+        :meth:`move_to` does."""
         self._core.set_goal(cell("cell", cell_))
 
     @property

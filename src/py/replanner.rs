@@ -5,7 +5,7 @@ use super::cost_grid::Target;
 use super::grid::PyOccupancyGrid;
 use super::interrupt::detach;
 use super::search::{connectivity, outcome};
-use crate::search::{DStarLite, ReplanOptions, SearchOutcome};
+use crate::search::{DStarLite, ReplanOptions};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -54,18 +54,8 @@ impl PyReplanner {
     /// (search outcome as `search` returns it, the blocked end "start"/"goal" or None)
     fn plan<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let core = &mut self.core;
-        let r = detach(py, |stop| core.plan(stop))?;
-        let out = SearchOutcome {
-            status: r.status,
-            path: r.path,
-            cost: r.cost,
-            expanded: r.expanded,
-            generated: r.generated,
-            elapsed_s: r.elapsed_s,
-            fallback_used: false,
-            memory_bytes: self.core.memory_bytes(),
-        };
-        (outcome(py, out, self.core.ndim())?, r.blocked_end).into_pyobject(py)
+        let (out, blocked_end) = detach(py, |stop| core.plan(stop))?;
+        (outcome(py, out, self.core.ndim())?, blocked_end).into_pyobject(py)
     }
 
     /// Changes the cells of an (k, d) int64 array to the (k,) float64 values.

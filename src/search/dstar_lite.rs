@@ -10,6 +10,7 @@
 //! search runs on the exact inflation of `grid::clearance::inflate_to_squares`, kept by a count
 //! per cell of the obstacle squares closer than r to its centre and repaired around each
 //! changed cell only (the theorem at `search::radius` then gives the clearance of the path).
+use super::astar::SearchOutcome;
 use super::neighborhood::{moves_with, MoveSet};
 use super::status::SearchStatus;
 use crate::error::{CoreError, Result};
@@ -31,22 +32,6 @@ pub struct ReplanOptions {
     pub corner_cutting: bool,
     /// Clearance in cells (needs `corner_cutting = false`, as `RadiusGrid`).
     pub radius: f64,
-}
-
-/// A plan from the current start: the cells start to goal (z = 0 in 2D), their cost as the sum
-/// of the moves' costs, and the work of the repair that produced it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Replan {
-    pub status: SearchStatus,
-    pub path: Vec<[usize; 3]>,
-    pub cost: f64,
-    /// Cells expanded and queue insertions since the previous plan (updates included).
-    pub expanded: u64,
-    pub generated: u64,
-    /// Seconds of repair since the previous plan: the updates' and this plan's.
-    pub elapsed_s: f64,
-    /// Why there is no path when the start or the goal is blocked on the current map.
-    pub blocked_end: Option<&'static str>,
 }
 
 /// Work counters: of the last plan's repair and over the replanner's life.
@@ -661,8 +646,11 @@ impl DStarLite {
     }
 
     /// The plan from the current start: repairs the search, then follows the least move cost
-    /// plus cost to go from the start (D* Lite's Main), summing the moves' costs.
-    pub fn plan(&mut self, stop: &Interrupt) -> Result<Replan> {
+    /// plus cost to go from the start (D* Lite's Main), summing the moves' costs. The outcome's
+    /// `expanded`, `generated` and `elapsed_s` are the repair's since the previous plan
+    /// (updates included); with it, which end ("start" or "goal") is blocked on the current map
+    /// when that is why there is no path.
+    pub fn plan(&mut self, stop: &Interrupt) -> Result<(SearchOutcome, Option<&'static str>)> {
         let clock = Instant::now();
         self.recover(stop)?;
         let blocked_end = if self.planning[self.start] != 0 {
@@ -686,14 +674,15 @@ impl DStarLite {
         }
         let elapsed_s = self.pending_s + clock.elapsed().as_secs_f64();
         let expanded = self.pending_expanded + expanded;
-        let out = Replan {
+        let out = SearchOutcome {
             status,
             path,
             cost,
             expanded,
             generated: self.pending_generated,
             elapsed_s,
-            blocked_end,
+            fallback_used: false,
+            memory_bytes: self.memory_bytes(),
         };
         self.stats.last_expanded = expanded;
         self.stats.last_elapsed_s = elapsed_s;
@@ -703,7 +692,7 @@ impl DStarLite {
         self.pending_expanded = 0;
         self.pending_generated = 0;
         self.pending_s = 0.0;
-        Ok(out)
+        Ok((out, blocked_end))
     }
 
     /// The path by the least move cost plus cost to go, and its cost summed start to goal.
@@ -1136,7 +1125,7 @@ mod tests {
         };
         for step in 0..60 {
             assert!(invariants_hold(&d), "seed {seed} step {step}");
-            let plan = d.plan(&never).unwrap();
+            let (plan, _) = d.plan(&never).unwrap();
             assert!(invariants_hold(&d), "seed {seed} step {step}");
             let costs = match &d.pricing {
                 Pricing::Cells(c, m) => Some((c.as_slice(), *m)),
@@ -1310,11 +1299,11 @@ mod tests {
             &never,
         )
         .unwrap();
-        let first = d.plan(&never).unwrap();
+        let (first, _) = d.plan(&never).unwrap();
         assert_eq!(first.status, SearchStatus::Found);
         for (k, cell) in first.path.iter().enumerate().skip(1) {
             d.move_to(&[cell[0] as i64, cell[1] as i64]).unwrap();
-            let again = d.plan(&never).unwrap();
+            let (again, _) = d.plan(&never).unwrap();
             assert_eq!(again.path.len(), first.path.len() - k);
             assert_eq!(again.cost.to_bits() != first.cost.to_bits(), k > 0);
         }
@@ -1336,13 +1325,10 @@ mod tests {
         let e = d.update(&[vec![0, 1]], &[], &never).unwrap_err();
         assert!(e.to_string().starts_with("values:"));
         d.update(&[vec![7, 7]], &[1.0], &never).unwrap();
-        let p = d.plan(&never).unwrap();
-        assert_eq!(
-            (p.status, p.blocked_end),
-            (SearchStatus::NoPath, Some("goal"))
-        );
+        let (p, blocked) = d.plan(&never).unwrap();
+        assert_eq!((p.status, blocked), (SearchStatus::NoPath, Some("goal")));
         d.update(&[vec![7, 7]], &[0.0], &never).unwrap();
-        assert_eq!(d.plan(&never).unwrap().status, SearchStatus::Found);
+        assert_eq!(d.plan(&never).unwrap().0.status, SearchStatus::Found);
         let zero = CostGrid::from_costs(&[2, 2], None, &[0.0, 1.0, 1.0, 1.0]).unwrap();
         let e = DStarLite::with_costs(&zero, CostModel::Mean, &[0, 1], &[1, 1], &o, &never);
         assert!(e.unwrap_err().to_string().starts_with("grid:"));

@@ -20,7 +20,7 @@ mod workspace;
 pub use anya::{anya, AnyaOptions, AnyaOutcome};
 pub use astar::{astar, astar_with, MoveCosts, SearchOptions, SearchOutcome};
 pub use cost_to_go::{cost_to_go, FieldOptions};
-pub use dstar_lite::{DStarLite, Replan, ReplanOptions, ReplanStats};
+pub use dstar_lite::{DStarLite, ReplanOptions, ReplanStats};
 pub use heuristic::Heuristic;
 pub use jps::{jps, JumpOptions, JumpOutcome};
 pub use jps3d::jps3d;

@@ -32,7 +32,7 @@ from ..replan import Replanner
 from ..search import astar, shortest_path
 from .table import Output, Report, Settings, Table, run_all
 
-__all__ = ["PLANNERS", "RANGES", "REPORTS", "fly", "reveal_offsets"]
+__all__ = ["PLANNERS", "RANGES", "REPORTS", "fly", "reveal", "reveal_offsets"]
 
 #: The planners of the flight: D* Lite, and A* and JPS from scratch.
 PLANNERS = ("dstar_lite", "astar", "jps")
@@ -67,6 +67,41 @@ def reveal_offsets(radius: float, ndim: int) -> np.ndarray:
     axes = np.meshgrid(*[np.arange(-r, r + 1)] * ndim, indexing="ij")
     offsets = np.stack([a.ravel() for a in axes], axis=1)
     return offsets[(offsets**2).sum(axis=1) <= radius * radius].astype(np.int64)
+
+
+def reveal(known: np.ndarray, truth: np.ndarray, position: Sequence[int], offsets: np.ndarray) -> np.ndarray:
+    """Copies the true cells the sensor sees from ``position`` into ``known`` and returns those
+    that changed.
+
+    Parameters
+    ----------
+    known, truth : numpy.ndarray of bool
+        The map as known (updated in place) and the true map.
+    position : sequence of int
+        The sensor's cell.
+    offsets : numpy.ndarray of int64
+        :func:`reveal_offsets` of the sensor.
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (k, d)
+        The cells whose known value changed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from uavplan.experiments.unknown import reveal, reveal_offsets
+    >>> truth = np.zeros((5, 5), dtype=bool); truth[2, 3] = truth[4, 4] = True
+    >>> known = np.zeros_like(truth)
+    >>> reveal(known, truth, (2, 2), reveal_offsets(1.5, 2)).tolist(), int(known.sum())
+    ([[2, 3]], 1)
+    """
+    cells = np.asarray(position) + offsets
+    cells = cells[((cells >= 0) & (cells < truth.shape)).all(axis=1)]
+    index = tuple(cells.T)
+    changed = cells[known[index] != truth[index]]
+    known[index] = truth[index]
+    return changed
 
 
 def fly(
@@ -131,7 +166,6 @@ def fly(
         raise ValueError(f"sensor_range: must be >= 1.5 cells (the next cell must be seen), got {sensor_range}")
     truth = np.asarray(truth, dtype=bool)
     known = np.zeros_like(truth) if prior is None else np.array(prior, dtype=bool)
-    shape = np.array(truth.shape)
     offsets = reveal_offsets(sensor_range, truth.ndim)
     position, goal = tuple(int(v) for v in start), tuple(int(v) for v in goal)
     limit = 4 * truth.size if max_steps is None else int(max_steps)
@@ -144,11 +178,7 @@ def fly(
     status = "found"
     flown = 0.0
     while position != goal and len(track) <= limit:
-        cells = np.array(position) + offsets
-        cells = cells[((cells >= 0) & (cells < shape)).all(axis=1)]
-        index = tuple(cells.T)
-        changed = cells[known[index] != truth[index]]
-        known[index] = truth[index]
+        changed = reveal(known, truth, position, offsets)
         if len(changed) or path is None:
             if replanner is not None:
                 replanner.update(changed, truth[tuple(changed.T)])
