@@ -8,8 +8,9 @@
 //! that polyline and h the Euclidean distance to the goal. Theta* tests the shortcut when it
 //! generates a node ("path 2" of its `ComputeCost`); Lazy Theta* assumes it and tests it once,
 //! when the node is expanded (`SetVertex`), repairing the parent from the node's closed
-//! neighbours if it fails. Segments are tested with the exact `line_of_sight` under the same
-//! corner rule, or with a radius, on the exact segment clearance while the nodes live on the
+//! neighbours if it fails. Segments are tested with the exact `line_of_sight` rule under the
+//! same corner rule, read from the bit tables (`CentreSight`: word scans, and in 2D obstacle
+//! counts that clear open space in O(1)), or with a radius, on the exact segment clearance while the nodes live on the
 //! exact inflation (`search::radius`).
 //!
 //! Choices where the papers leave room (docs/interpretation.md, "Theta*"):
@@ -23,7 +24,7 @@
 //!   being expanded at once (`reinsert_repaired`): that keeps every expanded node's g at or
 //!   below its octile grid distance, so the returned length never exceeds the octile optimum.
 //!   The paper expands the repaired node at once; `reinsert_repaired = false` does that.
-use super::astar::{OpenEntry, SearchOutcome};
+use super::astar::{OpenEntry, PageSteps, SearchOutcome};
 use super::neighborhood::{moves, MoveSet};
 use super::open_list::{Keyed, OpenList};
 use super::radius::RadiusGrid;
@@ -31,6 +32,7 @@ use super::status::SearchStatus;
 use super::workspace::{PagedNodes, Workspace, PATH};
 use crate::error::Result;
 use crate::grid::clearance::SegmentTest;
+use crate::grid::line_of_sight::CentreSight;
 use crate::grid::OccupancyGrid;
 use crate::interrupt::{Interrupt, STRIDE};
 use crate::invalid;
@@ -90,10 +92,18 @@ pub fn theta_star(
     let s = planning.free_cell("start", start)?;
     let g = planning.free_cell("goal", goal)?;
     let mv = moves(planning, options.corner_cutting);
+    let test = SegmentTest::new(options.radius, options.corner_cutting)?;
+    let sight = match test {
+        SegmentTest::LineOfSight { corner_cutting } => {
+            Some(CentreSight::new(grid, corner_cutting)?)
+        }
+        SegmentTest::Radius(_) => None,
+    };
     let query = Query {
         planning,
         grid,
-        test: SegmentTest::new(options.radius, options.corner_cutting)?,
+        test,
+        sight,
         start: s,
         goal: g,
         moves: &mv,
@@ -102,7 +112,7 @@ pub fn theta_star(
         budget: options.max_expansions.unwrap_or(u64::MAX),
         stop,
     };
-    let (nodes, open) = ws.prepare(planning)?;
+    let (nodes, open) = ws.prepare_linked(planning)?;
     let mut out = run(&query, nodes, open)?;
     out.elapsed_s = clock.elapsed().as_secs_f64();
     Ok(out)
@@ -114,6 +124,8 @@ struct Query<'a> {
     planning: &'a OccupancyGrid,
     grid: &'a OccupancyGrid,
     test: SegmentTest,
+    /// The bit-table test between cell centres, standing for `test` when the radius is 0.
+    sight: Option<CentreSight<'a>>,
     start: [usize; 3],
     goal: [usize; 3],
     moves: &'a MoveSet,
@@ -121,32 +133,6 @@ struct Query<'a> {
     reinsert: bool,
     budget: u64,
     stop: &'a Interrupt<'a>,
-}
-
-/// Parent links: per node slot, the slot of its parent (the start is its own parent). Grown
-/// page by page as the node store hands out slots.
-struct Links {
-    parent: Vec<u32>,
-    page: usize,
-}
-
-impl Links {
-    #[inline]
-    fn set(&mut self, slot: usize, parent: usize) -> Result<()> {
-        if slot >= self.parent.len() {
-            let end = (slot / self.page + 1) * self.page;
-            let more = end - self.parent.len();
-            memory::reserve("search nodes", &mut self.parent, more)?;
-            self.parent.resize(end, u32::MAX);
-        }
-        self.parent[slot] = parent as u32;
-        Ok(())
-    }
-
-    #[inline]
-    fn get(&self, slot: usize) -> usize {
-        self.parent[slot] as usize
-    }
 }
 
 /// Euclidean distance between padded coordinates.
@@ -168,21 +154,20 @@ fn run(
     let to_padded = |p: [usize; 3]| -> [u32; 3] { std::array::from_fn(|k| (p[k] + pad[k]) as u32) };
     let to_cell =
         |q: [u32; 3]| -> [f64; 3] { std::array::from_fn(|k| f64::from(q[k]) - pad[k] as f64) };
-    let free =
-        |a: [u32; 3], b: [u32; 3]| query.test.passes(query.grid, to_cell(a), to_cell(b), 0.0);
+    let free = |a: [u32; 3], b: [u32; 3]| match &query.sight {
+        Some(sight) => sight.clear(a, b),
+        None => query.test.passes(query.grid, to_cell(a), to_cell(b), 0.0),
+    };
     let (sq, gq) = (to_padded(query.start), to_padded(query.goal));
     let cells = planning.cells();
-    let mut links = Links {
-        parent: Vec::new(),
-        page: 1 << nodes.shift().iter().sum::<u32>(),
-    };
     let (mut expanded, mut generated) = (0u64, 1u64);
     let mut status = SearchStatus::NoPath;
 
+    let steps = PageSteps::new(nodes, moves);
     let goal_idx = planning.padded_index(gq);
     let start_slot = nodes.slot(sq)?;
     *nodes.g(start_slot) = 0.0;
-    links.set(start_slot, start_slot)?;
+    *nodes.link(start_slot) = start_slot as u32;
     let h0 = distance(sq, gq);
     open.reset(h0);
     open.push(OpenEntry::new(h0, planning.padded_index(sq), start_slot))?;
@@ -201,10 +186,10 @@ fn run(
         };
         if query.lazy {
             // SetVertex: the assumed shortcut from the parent, tested now.
-            let p = links.get(slot);
+            let p = *nodes.link(slot) as usize;
             if p != slot && !free(nodes.coords(p), q) {
-                let (best, best_g) = repair(nodes, moves, cells, here, q, slot)?;
-                links.set(slot, best)?;
+                let (best, best_g) = repair(nodes, &steps, moves, cells, here, q, slot)?;
+                *nodes.link(slot) = best as u32;
                 if query.reinsert && best_g > gcur {
                     *nodes.g(slot) = best_g;
                     open.push(OpenEntry::new(best_g + distance(q, gq), here, slot))?;
@@ -227,16 +212,17 @@ fn run(
             status = SearchStatus::BudgetExhausted;
             break;
         }
-        let p = links.get(slot);
+        let p = *nodes.link(slot) as usize;
         let pq = nodes.coords(p);
         let gp = nodes.cost(p);
         let mut bits = moves.legal(cells, here);
+        let crossing = steps.leaving(q);
         while bits != 0 {
             let dir = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let m = &moves.moves[dir];
             let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
-            let nslot = nodes.slot(nq)?;
+            let nslot = steps.slot(nodes, crossing, slot, dir, nq)?;
             let old = *nodes.g(nslot);
             // Path 2 (through the parent) is never longer than path 1 (through this node), so
             // a path 2 that does not improve the neighbour means neither does; closed
@@ -254,7 +240,7 @@ fn run(
                 continue;
             }
             *nodes.g(nslot) = ng;
-            links.set(nslot, parent)?;
+            *nodes.link(nslot) = parent as u32;
             open.push(OpenEntry::new(
                 ng + distance(nq, gq),
                 here.wrapping_add_signed(m.offset),
@@ -264,9 +250,7 @@ fn run(
         }
     }
 
-    let memory_bytes = nodes.bytes()
-        + open.capacity_bytes()
-        + links.parent.capacity() * std::mem::size_of::<u32>();
+    let memory_bytes = nodes.bytes() + open.capacity_bytes();
     let (path, cost) = if status == SearchStatus::Found {
         let mut slot = nodes.slot(gq)?;
         let cost = nodes.cost(slot);
@@ -278,7 +262,7 @@ fn run(
                 &mut path,
                 std::array::from_fn(|k| (q[k] as usize) - pad[k]),
             )?;
-            let p = links.get(slot);
+            let p = *nodes.link(slot) as usize;
             if p == slot {
                 break;
             }
@@ -307,6 +291,7 @@ fn run(
 /// neighbour, so one exists.
 fn repair(
     nodes: &mut PagedNodes,
+    steps: &PageSteps,
     moves: &MoveSet,
     cells: &[u8],
     here: usize,
@@ -315,12 +300,13 @@ fn repair(
 ) -> Result<(usize, f64)> {
     let (mut best, mut best_g) = (slot, f64::INFINITY);
     let mut bits = moves.legal(cells, here);
+    let crossing = steps.leaving(q);
     while bits != 0 {
         let dir = bits.trailing_zeros() as usize;
         bits &= bits - 1;
         let m = &moves.moves[dir];
         let nq: [u32; 3] = std::array::from_fn(|k| q[k].wrapping_add_signed(m.delta[k]));
-        let nslot = nodes.slot(nq)?;
+        let nslot = steps.slot(nodes, crossing, slot, dir, nq)?;
         let g = *nodes.g(nslot);
         if g.is_sign_negative() {
             let through = -g + m.cost;
