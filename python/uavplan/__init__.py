@@ -11,6 +11,7 @@ and :mod:`uavplan.maps.terrain` (docs/changelog.md says why).
 """
 from . import baselines, costs, data, experiments, maps, methods, metrics, postprocess, search
 from ._core import CostGrid, JumpTable, OccupancyGrid
+from .replan import Replanner
 from .result import PlanResult, Status
 from .search import (
     ALGORITHMS,
@@ -33,6 +34,7 @@ __all__ = [
     "JumpTable",
     "OccupancyGrid",
     "PlanResult",
+    "Replanner",
     "Status",
     "astar",
     "astar_many",

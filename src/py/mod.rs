@@ -10,6 +10,7 @@ mod grid;
 mod interrupt;
 mod min_snap;
 mod path;
+mod replanner;
 mod search;
 mod shortest_path;
 mod terrain3d;
@@ -35,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
     m.add_class::<grid::PyJumpTable>()?;
     m.add_class::<cost_grid::PyCostGrid>()?;
+    m.add_class::<replanner::PyReplanner>()?;
     m.add_function(wrap_pyfunction!(search::cost_to_go, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::search_many, m)?)?;
