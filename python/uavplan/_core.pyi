@@ -35,6 +35,7 @@ __all__ = [
     "squared_distance_to_obstacles",
     "theta_star",
     "time_parametrize",
+    "time_parametrize_curve",
     "turning_angle",
     "validate_fusion_config",
 ]
@@ -191,7 +192,9 @@ def fillet(
     max_curvature: float,
     corner_cutting: bool = False,
     radius: float = 0.0,
-) -> tuple[npt.NDArray[np.float64], bool, bool, float, float, Optional[str]]: ...
+) -> tuple[
+    npt.NDArray[np.float64], bool, bool, float, float, Optional[str], npt.NDArray[np.float64], list[tuple[float, float, float]]
+]: ...
 
 # Method 2 (uavplan.methods.fusion wraps these; ``config`` is a uavplan.methods.fusion.FusionConfig).
 def validate_fusion_config(config: Any) -> None: ...
@@ -287,6 +290,22 @@ _Violations: TypeAlias = list[tuple[int, str, float, float]]
 
 def time_parametrize(
     path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: Optional[float]
+) -> tuple[
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    npt.NDArray[np.float64],
+    float,
+    _Violations,
+]: ...
+def time_parametrize_curve(
+    controls: npt.NDArray[np.float64],
+    weights: npt.NDArray[np.float64],
+    vehicle: _Limits,
+    start_speed: float,
+    end_speed: float,
+    max_step: Optional[float],
 ) -> tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],

@@ -1,12 +1,16 @@
 """Flight: a path in cell units as a trajectory within a vehicle's limits.
 
 :func:`time_parametrize` gives the fastest speed profile along the path (the forward-backward
-pass of the Rust core, ``flight::speed_profile``): the vehicle flies the polyline through the
-path's points, every interior point limited by the curvature of the circle through it and its
-neighbours, a turn of 90 degrees or more is a stop, and climbs and descents are bounded by the
-vertical rates. Pass a densely sampled smooth path (the B-spline's or the Bezier's points) to
-fly curves; a pruned polyline is flown corner to corner, stopping at sharp corners.
-:func:`check` tests the same limits on any path or trajectory.
+pass of the Rust core, ``flight::speed_profile``). Given a smoother's result (the B-spline's
+:class:`~uavplan.postprocess.SmoothResult`, the Bezier's
+:class:`~uavplan.methods.BezierResult`, the fillet's :class:`~uavplan.postprocess.FilletResult`,
+or a method's result that carries one in ``smooth``), it flies that continuous curve: the
+samples lie on it, limited by its own curvature, and a joint where its tangent turns is a
+stop. Given points, it flies the polyline through them, every interior point limited by the
+curvature of the circle through it and its neighbours (a multicopter; for a vehicle with
+``min_turn_radius`` every corner of a polyline is a violation), a turn of 90 degrees or more
+being a stop. Climbs and descents are bounded by the vertical rates. :func:`check` tests the
+same limits on any path or trajectory.
 """
 from __future__ import annotations
 
@@ -199,16 +203,23 @@ def time_parametrize(
 ) -> Trajectory:
     """The fastest speed profile of ``vehicle`` along ``path``, within its limits.
 
-    The vehicle flies the polyline through the path's points, every interior point limited by
-    the curvature of the circle through it and its neighbours; a turn of 90 degrees or more is
-    a stop, and climbs and descents are bounded by the vertical rates. The path is resampled
-    every ``max_step`` metres at most, each piece at constant acceleration.
+    Given a smoother's result, the vehicle flies its continuous curve: the samples lie on the
+    curve (evaluated, not interpolated), at most ``max_step`` metres of arc apart, each
+    interval between them limited by the largest curvature and slope on it. Given points, it
+    flies the polyline through them, every interior point limited by the curvature of the
+    circle through it and its neighbours, resampled every ``max_step`` metres at most. A turn
+    of 90 degrees or more of a polyline, and a joint where a curve's tangent turns, is a stop;
+    climbs and descents are bounded by the vertical rates; each interval is flown at constant
+    acceleration.
 
     Parameters
     ----------
     path : array_like or result
-        Cell coordinates (N, 2) or (N, 3), or a result with a ``path``; pass a densely sampled
-        smooth path (the B-spline's or the Bezier's points) to fly curves.
+        A smoother's result (:func:`uavplan.postprocess.bspline`,
+        :func:`uavplan.postprocess.fillet`, :func:`uavplan.methods.bezier`, or a result whose
+        ``smooth`` is one, such as :func:`uavplan.methods.improved_2d`'s): its curve is flown.
+        Otherwise cell coordinates (N, 2) or (N, 3), or a result with a ``path``: that
+        polyline is flown.
     vehicle : Vehicle
         The limits.
     cell_size : float, default 1.0
@@ -225,7 +236,10 @@ def time_parametrize(
     -------
     Trajectory
         The samples' times, positions, speeds, velocities and accelerations, and the
-        ``violations`` the path itself forces (never hidden).
+        ``violations`` the path itself forces (never hidden). On a curve the acceleration at a
+        sample is the mean of the motion's accelerations on its two intervals weighted by
+        their durations (the interval's constant tangential one plus ``v^2`` times the curve's
+        curvature vector): what a three-point difference of the samples measures.
 
     Raises
     ------
@@ -245,7 +259,12 @@ def time_parametrize(
     The forward-backward pass of the Rust core (``flight::speed_profile``): the speed at every
     sample is the lowest of the curvature bound ``sqrt(max_lateral_accel / kappa)``, what
     accelerating from the start allows and what braking to the end allows, with climbs and
-    descents within the vertical rates.
+    descents within the vertical rates. A curve is passed to the core as rational Bezier
+    pieces: a B-spline segment as its cubic Bezier, a fillet arc as the rational quadratic
+    with weight ``cos(turn / 2)``; a fallback polyline as its lines. For a vehicle with
+    ``min_turn_radius`` a polyline's corner, and a curve's joint where the tangent turns, is a
+    ``min_turn_radius`` violation of value 0 (docs/interpretation.md, "Trajectories a flight
+    controller can follow").
 
     Examples
     --------
@@ -254,16 +273,36 @@ def time_parametrize(
     >>> tr = time_parametrize([[0, 0], [20, 0], [20, 20]], quad, cell_size=0.5)
     >>> round(tr.length, 9), tr.feasible, float(tr.speed[0]), float(tr.speed[-1])
     (20.0, True, 0.0, 0.0)
+
+    A smoother's result is flown as its curve (here a quarter circle of 4 cells):
+
+    >>> import numpy as np
+    >>> from uavplan.postprocess import fillet
+    >>> arc = fillet(np.zeros((30, 30)), [[0, 0], [20, 0], [20, 20]], max_curvature=0.25)
+    >>> tr = time_parametrize(arc, quad, cell_size=0.5)
+    >>> round(tr.length, 6) == round(2 * 16 * 0.5 + np.pi, 6), tr.feasible
+    (True, True)
     """
     vehicle = _vehicle(vehicle)
-    cells, metres, scale = _metres(path, cell_size, vertical_cell)
-    t, position, speed, velocity, acceleration, length, violations = _core.time_parametrize(
-        metres,
+    options = (
         vehicle._limits(),
         vehicle.min_speed if start_speed is None else real("start_speed", start_speed),
         vehicle.min_speed if end_speed is None else real("end_speed", end_speed),
         None if max_step is None else positive("max_step", max_step),
     )
+    curve = _curve(path)
+    if curve is None:
+        cells, metres, scale = _metres(path, cell_size, vertical_cell)
+        raw = _core.time_parametrize(metres, *options)
+    else:
+        controls, weights = curve
+        cells = controls[0]
+        scale = _scale(controls.shape[2], cell_size, vertical_cell)
+        padded = np.zeros(controls.shape[:2] + (3,))
+        padded[:, :, : controls.shape[2]] = controls * scale
+        _within_span(padded, cell_size, vertical_cell)
+        raw = _core.time_parametrize_curve(padded, weights, *options)
+    t, position, speed, velocity, acceleration, length, violations = raw
     sample_cells = position[:, : cells.shape[1]] / scale
     for a in (t, position, sample_cells, speed, velocity, acceleration):
         a.flags.writeable = False
@@ -371,9 +410,46 @@ def _metres(
     scale = _scale(cells.shape[1], cell_size, vertical_cell)
     with np.errstate(over="ignore", invalid="ignore"):
         metres = np.ascontiguousarray(cells * scale)
-    if np.isfinite(cells).all() and not (np.abs(metres) <= SPAN).all():
+    if np.isfinite(cells).all():
+        _within_span(metres, cell_size, vertical_cell)
+    return cells, metres, scale
+
+
+def _within_span(metres: np.ndarray, cell_size: float, vertical_cell: Optional[float]) -> None:
+    if not (np.abs(metres) <= SPAN).all():
         raise ValueError(
             f"cell_size: {cell_size!r} m per cell (vertical_cell {vertical_cell!r}) puts the path beyond {SPAN:g} m "
             f"from the origin; accepted: sizes that keep every coordinate within +-{SPAN:g} m"
         )
-    return cells, metres, scale
+
+
+#: A uniform cubic B-spline segment's control points (rows) as its cubic Bezier's (the paper's
+#: basis matrix, method 1).
+_BSPLINE_TO_BEZIER = np.array([[1, 4, 1, 0], [0, 4, 2, 0], [0, 2, 4, 0], [0, 1, 4, 1]]) / 6.0
+
+
+def _curve(path: Any) -> Optional[tuple[np.ndarray, np.ndarray]]:
+    """(control points (P, m + 1, d) in cells, weights (P, m + 1)) of the continuous curve a
+    smoother's result describes, as rational Bezier pieces; None for points."""
+    from .methods.terrain_3d import BezierResult
+    from .postprocess import FilletResult, SmoothResult
+
+    smooth = getattr(path, "smooth", None)
+    if isinstance(smooth, (SmoothResult, FilletResult)):
+        path = smooth
+    if isinstance(path, FilletResult):
+        return np.asarray(path.controls, dtype=np.float64), np.asarray(path.weights, dtype=np.float64)
+    if isinstance(path, SmoothResult) and not path.fallback and len(path.control_points) >= 4:
+        c = np.asarray(path.control_points, dtype=np.float64)
+        windows = np.stack([c[:-3], c[1:-2], c[2:-1], c[3:]], axis=1)
+        controls = np.einsum("ij,pjd->pid", _BSPLINE_TO_BEZIER, windows)
+    elif isinstance(path, BezierResult) and path.outcome != "polyline" and len(path.controls):
+        controls = np.asarray(path.controls, dtype=np.float64)
+    elif isinstance(path, (SmoothResult, BezierResult)):
+        p = points("path", path.points)
+        controls = np.stack([p[:-1], p[1:]], axis=1)
+    else:
+        return None
+    if len(controls) == 0:
+        raise ValueError("path: a trajectory needs at least two points, got a curve of none")
+    return controls, np.ones(controls.shape[:2])

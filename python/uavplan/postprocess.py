@@ -285,6 +285,12 @@ class FilletResult:
         for a straight path, infinite for a fallback polyline that turns.
     reason : str or None
         Why the bound could not be kept (None otherwise).
+    controls : numpy.ndarray of float64, shape (P, 3, d)
+        The curve itself, piece by piece, as rational quadratic Bezier control points: an arc
+        is (tangent point, corner, tangent point), a line (end, midpoint, end); the polyline's
+        lines for a fallback. :func:`uavplan.flight.time_parametrize` flies this curve.
+    weights : numpy.ndarray of float64, shape (P, 3)
+        Their weights: ``(1, cos(turn / 2), 1)`` for an arc, ones for a line.
 
     Examples
     --------
@@ -300,6 +306,8 @@ class FilletResult:
     length: float
     max_curvature: float
     reason: Optional[str]
+    controls: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3, 2)))
+    weights: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3)))
 
 
 def fillet(
@@ -380,9 +388,11 @@ def fillet(
         corner_cutting=flag("corner_cutting", corner_cutting),
         radius=real("radius", radius),
     )
-    points, collision_free, fallback, length, bound, reason = raw
-    points.flags.writeable = False
-    return FilletResult(points, collision_free, fallback, length, bound, reason)
+    points, collision_free, fallback, length, bound, reason, controls, weights = raw
+    weights = np.asarray(weights, dtype=np.float64).reshape(-1, 3)
+    for a in (points, controls, weights):
+        a.flags.writeable = False
+    return FilletResult(points, collision_free, fallback, length, bound, reason, controls, weights)
 
 
 def _as_int(what: str, value: Any) -> int:

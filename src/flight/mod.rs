@@ -1,4 +1,8 @@
 //! Flight: turning a path into a trajectory a vehicle can fly.
+pub mod curve;
 pub mod speed_profile;
 
-pub use speed_profile::{check, time_parametrize, LimitKind, Limits, Profile, Violation};
+pub use curve::CurvePiece;
+pub use speed_profile::{
+    check, time_parametrize, time_parametrize_curve, LimitKind, Limits, Profile, Violation,
+};

@@ -14,6 +14,7 @@
 //! under the point limits, which gives the largest speed at every point (hence the shortest time)
 //! that any profile of this piecewise model can reach.
 use crate::error::Result;
+use crate::flight::curve::{CurvePiece, Piece};
 use crate::interrupt::Interrupt;
 use crate::{invalid, memory};
 
@@ -154,23 +155,10 @@ pub fn time_parametrize(
     max_step: Option<f64>,
     stop: &Interrupt,
 ) -> Result<Profile> {
-    limits.validate()?;
-    for (what, v) in [("start_speed", start_speed), ("end_speed", end_speed)] {
-        if !(v.is_finite() && v >= 0.0 && v <= limits.max_speed) {
-            return Err(invalid!(
-                "{what}: must be finite, >= 0 and at most max_speed ({}), got {v}",
-                limits.max_speed
-            ));
-        }
-    }
-    let step = max_step.unwrap_or_else(|| limits.default_step());
-    if !(step.is_finite() && step > 0.0) {
-        return Err(invalid!(
-            "max_step: must be a finite number > 0 (metres), got {step}"
-        ));
-    }
+    let step = checked_step(limits, start_speed, end_speed, max_step)?;
     let path = distinct(points)?;
-    let pieces = leg_pieces(&path, step, max_step.is_none(), stop)?;
+    let legs: Vec<f64> = path.windows(2).map(|w| dist(w[0], w[1])).collect();
+    let pieces = leg_pieces(&legs, step, max_step.is_none(), stop)?;
     let curvature = sampled_curvature(&path);
     let samples = pieces.iter().sum::<usize>() + 1;
     let mut violations = Vec::new();
@@ -179,12 +167,14 @@ pub fn time_parametrize(
     for i in 0..path.len() {
         stop.tick(i as u64)?;
         let k = curvature[i];
+        // A fixed wing cannot fly a polyline's corner: its curve (a fillet's arc) must be
+        // given (`time_parametrize_curve`), never guessed from the neighbouring corners.
         if let Some(r) = limits.min_turn_radius {
-            if k * r > 1.0 + TOLERANCE {
+            if k > 0.0 {
                 violations.push(Violation {
                     index: position.len(),
                     kind: LimitKind::TurnRadius,
-                    value: 1.0 / k,
+                    value: 0.0,
                     bound: r,
                 });
             }
@@ -243,19 +233,312 @@ pub fn time_parametrize(
             limit[i + 1] = limit[i + 1].min(v);
         }
     }
-    let mut speed = memory::collect("trajectory samples", n, limit.iter().copied())?;
-    speed[0] = speed[0].min(start_speed);
-    speed[n - 1] = speed[n - 1].min(end_speed);
+    let h = memory::collect(
+        "trajectory samples",
+        n - 1,
+        (0..n - 1).map(|i| dist(position[i], position[i + 1])),
+    )?;
+    let speed = fastest(
+        &h,
+        limit,
+        start_speed,
+        end_speed,
+        limits,
+        &mut violations,
+        stop,
+    )?;
+    let t = times(&h, &speed)?;
+    let length = h.iter().sum();
+    let velocity = velocities(&position, &speed)?;
+    let acceleration = accelerations(&position, &speed, &kappa, limits.max_accel)?;
+    violations.sort_by_key(|v| v.index);
+    Ok(Profile {
+        t,
+        position,
+        speed,
+        velocity,
+        acceleration,
+        length,
+        violations,
+    })
+}
+
+/// Most turn of the tangent (radians) between two samples of a curve: where it curves, the
+/// samples are closer than `max_step`, so that three consecutive ones see one curvature.
+const MAX_TURN: f64 = 0.02;
+/// Turns between two pieces' end tangents above this angle (radians) are corners.
+const CORNER: f64 = 1e-6;
+/// Points of every interval between samples (its ends included) at which the curvature and
+/// the slope are evaluated: the interval is flown within the largest of them.
+const PROBES: usize = 5;
+
+/// The fastest profile along a continuous curve: `pieces` (metres) joined end to end, sampled
+/// on the curve itself at most `max_step` metres of arc and about `MAX_TURN` of turn apart
+/// (at least two intervals a piece), every interval at constant tangential acceleration.
+/// Each interval is limited by the largest curvature (sqrt(max_lateral_accel / kappa)) and
+/// slope (the vertical rates) among `PROBES` points of it, at both of its ends; a joint where
+/// the tangent turns is a corner, a stop, and for a vehicle with `min_turn_radius` a
+/// violation (value 0), as is an interval curving tighter than that radius. The acceleration
+/// reported at a sample is the mean of the motion's one-sided accelerations on its two
+/// intervals weighted by their durations, which is what a three-point difference of the
+/// samples measures: the interval's constant tangential one plus v^2 times the curvature
+/// vector there. Errors as for [`time_parametrize`]; a piece that is not finite or has a
+/// weight that is not positive is an error naming `path` and the piece.
+pub fn time_parametrize_curve(
+    pieces: &[CurvePiece],
+    limits: &Limits,
+    start_speed: f64,
+    end_speed: f64,
+    max_step: Option<f64>,
+    stop: &Interrupt,
+) -> Result<Profile> {
+    let step = checked_step(limits, start_speed, end_speed, max_step)?;
+    let mut kept: Vec<Piece> = Vec::new();
+    for (i, p) in pieces.iter().enumerate() {
+        stop.tick(i as u64)?;
+        let piece = Piece::new(p, i)?;
+        // A piece no longer than the rounding of its coordinates has no direction to fly.
+        let size = p.control.iter().fold(0.0f64, |m, q| m.max(magnitude(*q)));
+        if piece.length() > ROUNDING * size {
+            kept.push(piece);
+        }
+    }
+    if kept.is_empty() {
+        return Err(invalid!(
+            "path: a trajectory needs a curve of some length, got {} piece(s) of none",
+            pieces.len()
+        ));
+    }
+    let lengths: Vec<f64> = kept.iter().map(Piece::length).collect();
+    let mut counts = leg_pieces(&lengths, step, max_step.is_none(), stop)?;
+    for (count, piece) in counts.iter_mut().zip(&kept) {
+        let turning = (piece.length() / step + piece.total_turn() / MAX_TURN).ceil();
+        if turning > *count as f64 {
+            *count = if turning > MAX_SAMPLES as f64 {
+                MAX_SAMPLES + 1
+            } else {
+                turning as usize
+            };
+        }
+    }
+    let samples = counts.iter().fold(1usize, |a, &c| a.saturating_add(c));
+    if samples > MAX_SAMPLES {
+        return Err(invalid!(
+            "path: the curve turns so much that sampling every {MAX_TURN} rad of its turn gives \
+             more than {MAX_SAMPLES} samples"
+        ));
+    }
+    let mut position = memory::with_capacity("trajectory samples", samples)?;
+    // Tangent and curvature vector on each side of every sample (they differ at a joint).
+    let mut sides: Vec<[[f64; 3]; 4]> = memory::with_capacity("trajectory samples", samples)?;
+    let mut corner = memory::with_capacity("trajectory samples", samples)?;
+    let mut intervals: Vec<(usize, f64, f64)> =
+        memory::with_capacity("trajectory samples", samples)?;
+    let mut h = memory::with_capacity("trajectory samples", samples)?;
+    let mut violations = Vec::new();
+    for (k, piece) in kept.iter().enumerate() {
+        let start = piece.jet(0.0);
+        let (tangent, kv) = (piece.end_tangent(false), finite_or_zero(start.curvature()));
+        if k == 0 {
+            position.push(start.p);
+            sides.push([tangent, kv, tangent, kv]);
+            corner.push(false);
+        } else {
+            let last = sides.len() - 1;
+            let turn = angle(kept[k - 1].end_tangent(true), tangent);
+            corner[last] = turn > CORNER;
+            sides[last][2] = tangent;
+            sides[last][3] = kv;
+        }
+        let (mut u0, mut s0) = (0.0, 0.0);
+        for j in 1..=counts[k] {
+            stop.tick(position.len() as u64)?;
+            let (u, s) = if j == counts[k] {
+                (1.0, piece.length())
+            } else {
+                piece.at_length(piece.at_measure(j as f64 / counts[k] as f64, step, MAX_TURN))
+            };
+            // Arcs finer than the quadrature's precision collapse: no empty interval.
+            if s <= s0 {
+                continue;
+            }
+            let jet = piece.jet(u);
+            let tangent = if j == counts[k] {
+                piece.end_tangent(true)
+            } else {
+                jet.tangent()
+            };
+            let kv = finite_or_zero(jet.curvature());
+            position.push(jet.p);
+            sides.push([tangent, kv, tangent, kv]);
+            corner.push(false);
+            intervals.push((k, u0, u));
+            h.push(s - s0);
+            (u0, s0) = (u, s);
+        }
+    }
+    let n = position.len();
+    let mut limit = memory::filled("trajectory samples", n, limits.max_speed)?;
+    for (i, &(k, u0, u1)) in intervals.iter().enumerate() {
+        stop.tick(i as u64)?;
+        let (mut kappa, mut up, mut down) = (0.0f64, 0.0f64, 0.0f64);
+        for q in 0..PROBES {
+            let jet = kept[k].jet(u0 + (u1 - u0) * q as f64 / (PROBES - 1) as f64);
+            let kv = finite_or_zero(jet.curvature());
+            kappa = kappa.max(norm(kv));
+            let slope = jet.tangent()[2];
+            up = up.max(slope);
+            down = down.max(-slope);
+        }
+        let mut v = limits.max_speed;
+        if kappa > 0.0 {
+            v = v.min((limits.lateral() / kappa).sqrt());
+        }
+        if up > 0.0 {
+            v = v.min(limits.max_climb_rate / up);
+        }
+        if down > 0.0 {
+            v = v.min(limits.max_descent_rate / down);
+        }
+        limit[i] = limit[i].min(v);
+        limit[i + 1] = limit[i + 1].min(v);
+        if let Some(r) = limits.min_turn_radius {
+            if kappa * r > 1.0 + TOLERANCE {
+                violations.push(Violation {
+                    index: i,
+                    kind: LimitKind::TurnRadius,
+                    value: 1.0 / kappa,
+                    bound: r,
+                });
+            }
+        }
+    }
+    for (i, &c) in corner.iter().enumerate() {
+        if c {
+            limit[i] = 0.0;
+            if let Some(r) = limits.min_turn_radius {
+                violations.push(Violation {
+                    index: i,
+                    kind: LimitKind::TurnRadius,
+                    value: 0.0,
+                    bound: r,
+                });
+            }
+        }
+    }
+    let speed = fastest(
+        &h,
+        limit,
+        start_speed,
+        end_speed,
+        limits,
+        &mut violations,
+        stop,
+    )?;
+    let t = times(&h, &speed)?;
+    let velocity = memory::collect(
+        "trajectory samples",
+        n,
+        (0..n).map(|i| sides[i][if i + 1 < n { 2 } else { 0 }].map(|d| d * speed[i])),
+    )?;
+    let acceleration = memory::collect(
+        "trajectory samples",
+        n,
+        (0..n).map(|i| {
+            let v2 = speed[i] * speed[i];
+            let mut sum = [0.0; 3];
+            let mut weight = 0.0;
+            // (interval, tangent and curvature slots) before and after the sample.
+            for (j, slot) in [(i.checked_sub(1), 0), ((i + 1 < n).then_some(i), 2)] {
+                let Some(j) = j else { continue };
+                let (v0, v1) = (speed[j], speed[j + 1]);
+                let tangential = ((v1 - v0) * (v1 + v0) / (2.0 * h[j]))
+                    .clamp(-limits.max_accel, limits.max_accel);
+                let dt = t[j + 1] - t[j];
+                let (tangent, kv) = (sides[i][slot], sides[i][slot + 1]);
+                for d in 0..3 {
+                    sum[d] += dt * (tangential * tangent[d] + v2 * kv[d]);
+                }
+                weight += dt;
+            }
+            sum.map(|v| v / weight)
+        }),
+    )?;
+    violations.sort_by_key(|v| v.index);
+    Ok(Profile {
+        t,
+        position,
+        speed,
+        velocity,
+        acceleration,
+        length: h.iter().sum(),
+        violations,
+    })
+}
+
+fn finite_or_zero(a: [f64; 3]) -> [f64; 3] {
+    if a.iter().all(|v| v.is_finite()) {
+        a
+    } else {
+        [0.0; 3]
+    }
+}
+
+/// The angle between two unit vectors (radians).
+fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
+    norm(cross(a, b)).atan2(dot(a, b))
+}
+
+/// The limits validated, the end speeds within them, and the resampling step (given or
+/// [`Limits::default_step`]).
+fn checked_step(
+    limits: &Limits,
+    start_speed: f64,
+    end_speed: f64,
+    max_step: Option<f64>,
+) -> Result<f64> {
+    limits.validate()?;
+    for (what, v) in [("start_speed", start_speed), ("end_speed", end_speed)] {
+        if !(v.is_finite() && v >= 0.0 && v <= limits.max_speed) {
+            return Err(invalid!(
+                "{what}: must be finite, >= 0 and at most max_speed ({}), got {v}",
+                limits.max_speed
+            ));
+        }
+    }
+    let step = max_step.unwrap_or_else(|| limits.default_step());
+    if !(step.is_finite() && step > 0.0) {
+        return Err(invalid!(
+            "max_step: must be a finite number > 0 (metres), got {step}"
+        ));
+    }
+    Ok(step)
+}
+
+/// The forward-backward pass over pieces of arc lengths `h` under the point limits `limit`
+/// (one more than `h`), starting at `start` and ending at `end` m/s; speeds below `min_speed`
+/// are pushed as violations.
+fn fastest(
+    h: &[f64],
+    limit: Vec<f64>,
+    start: f64,
+    end: f64,
+    limits: &Limits,
+    violations: &mut Vec<Violation>,
+    stop: &Interrupt,
+) -> Result<Vec<f64>> {
+    let n = limit.len();
+    let mut speed = limit;
+    speed[0] = speed[0].min(start);
+    speed[n - 1] = speed[n - 1].min(end);
     let a = limits.max_accel;
     stop.check()?;
     for i in 0..n - 1 {
-        let h = dist(position[i], position[i + 1]);
-        speed[i + 1] = speed[i + 1].min((speed[i] * speed[i] + 2.0 * a * h).sqrt());
+        speed[i + 1] = speed[i + 1].min((speed[i] * speed[i] + 2.0 * a * h[i]).sqrt());
     }
     stop.check()?;
     for i in (0..n - 1).rev() {
-        let h = dist(position[i], position[i + 1]);
-        speed[i] = speed[i].min((speed[i + 1] * speed[i + 1] + 2.0 * a * h).sqrt());
+        speed[i] = speed[i].min((speed[i + 1] * speed[i + 1] + 2.0 * a * h[i]).sqrt());
     }
     if limits.min_speed > 0.0 {
         for (i, &v) in speed.iter().enumerate() {
@@ -269,13 +552,15 @@ pub fn time_parametrize(
             }
         }
     }
-    let mut t = memory::filled("trajectory samples", n, 0.0)?;
-    let mut length = 0.0;
-    for i in 0..n - 1 {
-        let h = dist(position[i], position[i + 1]);
-        length += h;
-        // Constant acceleration: the mean speed is the mean of the ends (> 0: a piece between
-        // two stops has an inserted sample that is not one).
+    Ok(speed)
+}
+
+/// The sample times of pieces of arc lengths `h` flown at constant acceleration between the
+/// `speed`s at their ends (the mean speed is the mean of the ends, > 0: a piece between two
+/// stops has an inserted sample that is not one).
+fn times(h: &[f64], speed: &[f64]) -> Result<Vec<f64>> {
+    let mut t = memory::filled("trajectory samples", speed.len(), 0.0)?;
+    for (i, &h) in h.iter().enumerate() {
         t[i + 1] = t[i] + 2.0 * h / (speed[i] + speed[i + 1]);
         if !(t[i + 1] > t[i] && t[i + 1].is_finite()) {
             return Err(invalid!(
@@ -288,18 +573,7 @@ pub fn time_parametrize(
             ));
         }
     }
-    let velocity = velocities(&position, &speed)?;
-    let acceleration = accelerations(&position, &speed, &kappa, limits.max_accel)?;
-    violations.sort_by_key(|v| v.index);
-    Ok(Profile {
-        t,
-        position,
-        speed,
-        velocity,
-        acceleration,
-        length,
-        violations,
-    })
+    Ok(t)
 }
 
 /// The limits broken by samples `points` (metres) flown at times `t` (seconds, increasing), or
@@ -419,17 +693,16 @@ pub fn check(points: &[[f64; 3]], t: Option<&[f64]>, limits: &Limits) -> Result<
     Ok(out)
 }
 
-/// How many pieces of at most `step` metres each leg of `path` is cut into (at least two, so
+/// How many pieces of at most `step` metres each leg (of `lengths` metres) is cut into (at least two, so
 /// that a leg between two stops has a sample to fly through), counted in floating point so
 /// that no count wraps; more than [`MAX_SAMPLES`] samples in all is an error naming
 /// `max_step` (`default`: the step was [`Limits::default_step`]).
-fn leg_pieces(path: &[[f64; 3]], step: f64, default: bool, stop: &Interrupt) -> Result<Vec<usize>> {
+fn leg_pieces(lengths: &[f64], step: f64, default: bool, stop: &Interrupt) -> Result<Vec<usize>> {
     let mut total = 1.0;
     let mut length = 0.0;
-    let mut pieces = memory::with_capacity("trajectory legs", path.len() - 1)?;
-    for (i, w) in path.windows(2).enumerate() {
+    let mut pieces = memory::with_capacity("trajectory legs", lengths.len())?;
+    for (i, &h) in lengths.iter().enumerate() {
         stop.tick(i as u64)?;
-        let h = dist(w[0], w[1]);
         let count = (h / step).ceil().max(2.0);
         total += count;
         length += h;
@@ -593,11 +866,11 @@ fn accelerations(
     )
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -615,7 +888,7 @@ fn magnitude(a: [f64; 3]) -> f64 {
 }
 
 /// Euclidean length, scaled by the largest component so that no square underflows or overflows.
-fn norm(a: [f64; 3]) -> f64 {
+pub(crate) fn norm(a: [f64; 3]) -> f64 {
     let m = magnitude(a);
     if m > 0.0 {
         let b = a.map(|v| v / m);

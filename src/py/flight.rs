@@ -1,8 +1,9 @@
 //! Bindings of the speed profile and the limit check (`uavplan.flight` wraps these).
 use super::convert::{path_points, rows_array};
 use super::interrupt::detach;
-use crate::flight::{self, Limits, Violation};
-use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use crate::flight::{self, CurvePiece, Limits, Profile, Violation};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -46,6 +47,11 @@ pub fn time_parametrize<'py>(
     let p = detach(py, |stop| {
         flight::time_parametrize(&pts, &lim, start_speed, end_speed, max_step, stop)
     })?;
+    profile(py, p)
+}
+
+/// The profile as Python receives it.
+fn profile<'py>(py: Python<'py>, p: Profile) -> PyResult<Bound<'py, PyTuple>> {
     (
         PyArray1::from_vec(py, p.t),
         rows_array(py, &p.position, 3)?,
@@ -56,6 +62,43 @@ pub fn time_parametrize<'py>(
         violations(&p.violations),
     )
         .into_pyobject(py)
+}
+
+/// The fastest profile along a curve of rational Bezier pieces in metres: `controls`
+/// (P, degree + 1, 3) and `weights` (P, degree + 1); returns as [`time_parametrize`].
+#[pyfunction]
+#[pyo3(signature = (controls, weights, vehicle, start_speed, end_speed, max_step))]
+pub fn time_parametrize_curve<'py>(
+    py: Python<'py>,
+    controls: PyReadonlyArray3<'py, f64>,
+    weights: PyReadonlyArray2<'py, f64>,
+    vehicle: LimitTuple,
+    start_speed: f64,
+    end_speed: f64,
+    max_step: Option<f64>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let (c, w) = (controls.as_array(), weights.as_array());
+    let (count, points, dims) = c.dim();
+    if dims != 3 || points < 2 || w.dim() != (count, points) {
+        return Err(PyValueError::new_err(format!(
+            "path: curve controls must be (P, degree + 1 >= 2, 3) with weights (P, degree + 1), got {:?} and {:?}",
+            c.shape(),
+            w.shape()
+        )));
+    }
+    let pieces: Vec<CurvePiece> = (0..count)
+        .map(|k| CurvePiece {
+            control: (0..points)
+                .map(|i| [c[[k, i, 0]], c[[k, i, 1]], c[[k, i, 2]]])
+                .collect(),
+            weights: (0..points).map(|i| w[[k, i]]).collect(),
+        })
+        .collect();
+    let lim = limits(vehicle);
+    let p = detach(py, |stop| {
+        flight::time_parametrize_curve(&pieces, &lim, start_speed, end_speed, max_step, stop)
+    })?;
+    profile(py, p)
 }
 
 /// The limits an (N, 2|3) path in metres breaks, flown at times `t` (or only the geometric

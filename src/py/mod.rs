@@ -61,6 +61,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fusion::validate_fusion_config, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::segment_clearances, m)?)?;
     m.add_function(wrap_pyfunction!(flight::time_parametrize, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::time_parametrize_curve, m)?)?;
     m.add_function(wrap_pyfunction!(flight::check_limits, m)?)?;
     m.add_function(wrap_pyfunction!(theta_star::theta_star, m)?)?;
     m.add_function(wrap_pyfunction!(anya::anya, m)?)?;

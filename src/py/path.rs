@@ -7,7 +7,7 @@ use crate::grid::clearance::SegmentTest;
 use crate::grid::OccupancyGrid;
 use crate::path::prune_floyd as floyd;
 use crate::smooth::{self, fillet::fillet as fillet_corners, BsplineOptions};
-use numpy::PyReadonlyArray2;
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -82,7 +82,8 @@ pub fn bspline<'py>(
 }
 
 /// Corner fillets of curvature `max_curvature` on (N, d) float64 waypoints. Returns (points,
-/// collision_free, fallback, length, max_curvature, reason or None).
+/// collision_free, fallback, length, max_curvature, reason or None, the pieces' rational
+/// quadratic control points (P, 3, d), their weights [(1, w, 1)]).
 #[pyfunction]
 #[pyo3(signature = (grid, waypoints, max_curvature, corner_cutting=false, radius=0.0))]
 pub fn fillet<'py>(
@@ -107,6 +108,18 @@ pub fn fillet<'py>(
         f.length,
         f.max_curvature,
         f.reason,
+        PyArray1::from_vec(
+            py,
+            f.pieces
+                .iter()
+                .flat_map(|(c, _)| c.iter().flat_map(|q| q[..g.ndim()].to_vec()))
+                .collect(),
+        )
+        .reshape([f.pieces.len(), 3, g.ndim()])?,
+        f.pieces
+            .iter()
+            .map(|&(_, w)| [1.0, w, 1.0])
+            .collect::<Vec<[f64; 3]>>(),
     )
         .into_pyobject(py)
 }

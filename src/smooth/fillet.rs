@@ -30,6 +30,24 @@ pub struct Filleted {
     pub length: f64,
     pub max_curvature: f64,
     pub reason: Option<String>,
+    /// The curve itself, piece by piece: rational quadratic Bezier control points and middle
+    /// weight, an arc (tangent point, corner, tangent point) with weight cos(turn / 2), a line
+    /// (end, midpoint, end) with weight 1 (`flight::time_parametrize_curve` flies it).
+    pub pieces: Vec<([[f64; 3]; 3], f64)>,
+}
+
+/// The straight pieces of a polyline in the form of [`Filleted::pieces`].
+fn lines(points: &[[f64; 3]]) -> Vec<([[f64; 3]; 3], f64)> {
+    points
+        .windows(2)
+        .filter(|w| w[0] != w[1])
+        .map(|w| {
+            (
+                [w[0], [0, 1, 2].map(|j| 0.5 * (w[0][j] + w[1][j])), w[1]],
+                1.0,
+            )
+        })
+        .collect()
 }
 
 /// Fillets the corners of `waypoints` with arcs of curvature `max_curvature` (1 / cells, finite,
@@ -64,6 +82,7 @@ pub fn fillet(
         } else {
             0.0
         },
+        pieces: lines(&polyline),
         points: polyline.clone(),
         fallback: true,
         reason: Some(reason),
@@ -104,9 +123,14 @@ pub fn fillet(
     }
     let mut points = vec![p[0].into()];
     let mut chords: Vec<f64> = Vec::new();
+    let mut pieces = Vec::new();
+    let mut end: [f64; 3] = p[0].into();
     for (i, &(u, w, turn)) in (1..).zip(&legs) {
         stop.check()?;
         let a = p[i] - u * need[i];
+        pieces.extend(lines(&[end, a.into()]));
+        end = (p[i] + w * need[i]).into();
+        pieces.push(([a.into(), p[i].into(), end], (turn / 2.0).cos()));
         points.push(a.into());
         chords.push(0.0);
         let normal = (w - u * w.dot(&u)).normalize();
@@ -126,6 +150,7 @@ pub fn fillet(
         }
     }
     points.push(p[n - 1].into());
+    pieces.extend(lines(&[end, p[n - 1].into()]));
     chords.push(0.0);
     points.dedup();
     for (k, w) in points.windows(2).enumerate() {
@@ -153,6 +178,7 @@ pub fn fillet(
         collision_free: true,
         fallback: false,
         reason: None,
+        pieces,
     })
 }
 
