@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from uavplan.flight import LimitViolation, Trajectory, Vehicle, check, time_parametrize
 from uavplan.maps import paper_2d
 from uavplan.methods import improved_2d
+from uavplan.postprocess import fillet
 
 SETTINGS = settings(deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
 QUAD = Vehicle(max_speed=8.0, max_accel=2.0, max_climb_rate=2.5, max_descent_rate=1.5, max_lateral_accel=3.0)
@@ -160,8 +161,12 @@ def test_a_fixed_wing_reports_what_it_cannot_fly():
     assert not tr.feasible
     kinds = {v.limit for v in tr.violations}
     assert "min_turn_radius" in kinds and "min_speed" in kinds  # sqrt(3 * 20) < 12
+    # Points are a polyline: a fixed wing cannot fly its corners, however gentle. The curve
+    # itself (a fillet's arc of 80 m) it can.
     wide = np.column_stack([80 * np.cos(a), 80 * np.sin(a)])
-    ok = time_parametrize(wide, plane)
+    assert {v.limit for v in time_parametrize(wide, plane).violations} == {"min_turn_radius"}
+    arc = fillet(np.zeros((100, 100)), [[0, 0], [90, 0], [90, 90]], max_curvature=1 / 80)
+    ok = time_parametrize(arc, plane)
     assert ok.feasible and ok.speed.min() >= 12.0 - 1e-9
     corner = check([[0, 0], [10, 0], [10, 10]], plane)
     assert [v.limit for v in corner] == ["min_turn_radius"]
@@ -181,7 +186,8 @@ def test_check_finds_each_limit_on_a_timed_path():
 def test_method_1_paths_get_a_feasible_trajectory():
     grid, start, goal = paper_2d(20, "complex")
     result = improved_2d(grid, start, goal)
-    tr = time_parametrize(result, QUAD, cell_size=2.0)
+    # Its points flown as a polyline (the curve itself: tests/test_flight_consistency.py).
+    tr = time_parametrize(result.path, QUAD, cell_size=2.0)
     assert tr.feasible and check(tr, QUAD) == ()
     assert utilisation(tr, QUAD, 0.0) <= 1 + SLACK
 

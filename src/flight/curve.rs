@@ -27,7 +27,12 @@ pub struct Piece {
     /// The tangent's turn (radians, the integral of the curvature over the arc) at the same
     /// points.
     turns: Vec<f64>,
+    /// The curvature's total variation (1/m) at the same points.
+    variation: Vec<f64>,
 }
+
+/// Points per table interval at which the curvature's variation is summed.
+const VARIATION: usize = 8;
 
 /// Parameter intervals per piece in the arc-length table (each integrated by Gauss-Legendre).
 const SUB: usize = 16;
@@ -134,13 +139,31 @@ impl Piece {
             d2,
             table: vec![0.0],
             turns: vec![0.0],
+            variation: vec![0.0],
         };
         for k in 0..SUB {
             let a = k as f64 / SUB as f64;
             let l = piece.table[k] + piece.arc(a, a + 1.0 / SUB as f64);
             let turn = piece.turns[k] + piece.turn(a, a + 1.0 / SUB as f64);
+            let kappa = |q: usize| {
+                let k = norm(
+                    piece
+                        .jet(a + q as f64 / (VARIATION * SUB) as f64)
+                        .curvature(),
+                );
+                if k.is_finite() {
+                    k
+                } else {
+                    0.0
+                }
+            };
+            let change: f64 = (0..VARIATION)
+                .map(|q| (kappa(q + 1) - kappa(q)).abs())
+                .sum();
+            let variation = piece.variation[k] + change;
             piece.table.push(l);
             piece.turns.push(turn);
+            piece.variation.push(variation);
         }
         Ok(piece)
     }
@@ -184,27 +207,6 @@ impl Piece {
             * half
     }
 
-    /// The tangent's total turn over the piece (radians).
-    pub fn total_turn(&self) -> f64 {
-        self.turns[SUB]
-    }
-
-    /// The arc length at which the measure s / step + turn / max_turn reaches the fraction
-    /// `f` of its value over the piece (linear within the table's intervals): samples placed
-    /// at equal fractions are at most about `step` apart and turn at most about `max_turn`.
-    pub fn at_measure(&self, f: f64, step: f64, max_turn: f64) -> f64 {
-        let m = |k: usize| self.table[k] / step + self.turns[k] / max_turn;
-        let target = f * m(SUB);
-        let k = (1..=SUB).position(|k| m(k) >= target).unwrap_or(SUB - 1);
-        let span = m(k + 1) - m(k);
-        let frac = if span > 0.0 {
-            ((target - m(k)) / span).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        self.table[k] + frac * (self.table[k + 1] - self.table[k])
-    }
-
     /// The piece's length (metres).
     pub fn length(&self) -> f64 {
         self.table[SUB]
@@ -233,6 +235,34 @@ impl Piece {
             u = (u - f / speed).clamp(lo, hi);
         }
         (u, self.table[k] + self.arc(lo, u))
+    }
+
+    /// The sampling measure at the table's point `k`: arc / `step` + turn / `max_turn` +
+    /// the curvature's variation / `max_change`.
+    fn measure(&self, k: usize, scale: [f64; 3]) -> f64 {
+        self.table[k] / scale[0] + self.turns[k] / scale[1] + self.variation[k] / scale[2]
+    }
+
+    /// How many intervals the piece needs so that each is at most about `scale[0]` metres
+    /// long, turns at most about `scale[1]` radians and its curvature changes by at most
+    /// about `scale[2]` 1/m.
+    pub fn intervals(&self, scale: [f64; 3]) -> f64 {
+        self.measure(SUB, scale).ceil()
+    }
+
+    /// The arc length at which the measure reaches the fraction `f` of its value over the
+    /// piece (linear within the table's intervals).
+    pub fn at_measure(&self, f: f64, scale: [f64; 3]) -> f64 {
+        let m = |k: usize| self.measure(k, scale);
+        let target = f * m(SUB);
+        let k = (1..=SUB).position(|k| m(k) >= target).unwrap_or(SUB - 1);
+        let span = m(k + 1) - m(k);
+        let frac = if span > 0.0 {
+            ((target - m(k)) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        self.table[k] + frac * (self.table[k + 1] - self.table[k])
     }
 
     /// The unit tangent at an end (`end`: u = 1), from the first control-point difference that

@@ -160,6 +160,7 @@ pub fn time_parametrize(
     let legs: Vec<f64> = path.windows(2).map(|w| dist(w[0], w[1])).collect();
     let pieces = leg_pieces(&legs, step, max_step.is_none(), stop)?;
     let curvature = sampled_curvature(&path);
+    let corners = turn_curvature(&path, false);
     let samples = pieces.iter().sum::<usize>() + 1;
     let mut violations = Vec::new();
     let mut position = memory::with_capacity("trajectory samples", samples)?;
@@ -170,7 +171,7 @@ pub fn time_parametrize(
         // A fixed wing cannot fly a polyline's corner: its curve (a fillet's arc) must be
         // given (`time_parametrize_curve`), never guessed from the neighbouring corners.
         if let Some(r) = limits.min_turn_radius {
-            if k > 0.0 {
+            if corners[i] > 0.0 {
                 violations.push(Violation {
                     index: position.len(),
                     kind: LimitKind::TurnRadius,
@@ -266,6 +267,9 @@ pub fn time_parametrize(
 /// Most turn of the tangent (radians) between two samples of a curve: where it curves, the
 /// samples are closer than `max_step`, so that three consecutive ones see one curvature.
 const MAX_TURN: f64 = 0.02;
+/// Most change of v^2 kappa between two samples of a curve, at `max_speed`, as a fraction of
+/// `max_lateral_accel`.
+const CHANGE: f64 = 0.02;
 /// Turns between two pieces' end tangents above this angle (radians) are corners.
 const CORNER: f64 = 1e-6;
 /// Points of every interval between samples (its ends included) at which the curvature and
@@ -273,8 +277,9 @@ const CORNER: f64 = 1e-6;
 const PROBES: usize = 5;
 
 /// The fastest profile along a continuous curve: `pieces` (metres) joined end to end, sampled
-/// on the curve itself at most `max_step` metres of arc and about `MAX_TURN` of turn apart
-/// (at least two intervals a piece), every interval at constant tangential acceleration.
+/// on the curve itself at most `max_step` metres of arc, about `MAX_TURN` of turn and a
+/// curvature change of `CHANGE` apart (at least two intervals a piece), every interval at
+/// constant tangential acceleration.
 /// Each interval is limited by the largest curvature (sqrt(max_lateral_accel / kappa)) and
 /// slope (the vertical rates) among `PROBES` points of it, at both of its ends; a joint where
 /// the tangent turns is a corner, a stop, and for a vehicle with `min_turn_radius` a
@@ -311,8 +316,15 @@ pub fn time_parametrize_curve(
     }
     let lengths: Vec<f64> = kept.iter().map(Piece::length).collect();
     let mut counts = leg_pieces(&lengths, step, max_step.is_none(), stop)?;
+    // Where the curve bends, closer samples: at most MAX_TURN of turn and a change of
+    // curvature that changes v^2 kappa by at most CHANGE x max_lateral_accel at max_speed.
+    let scale = [
+        step,
+        MAX_TURN,
+        CHANGE * limits.lateral() / limits.max_speed / limits.max_speed,
+    ];
     for (count, piece) in counts.iter_mut().zip(&kept) {
-        let turning = (piece.length() / step + piece.total_turn() / MAX_TURN).ceil();
+        let turning = piece.intervals(scale);
         if turning > *count as f64 {
             *count = if turning > MAX_SAMPLES as f64 {
                 MAX_SAMPLES + 1
@@ -324,8 +336,9 @@ pub fn time_parametrize_curve(
     let samples = counts.iter().fold(1usize, |a, &c| a.saturating_add(c));
     if samples > MAX_SAMPLES {
         return Err(invalid!(
-            "path: the curve turns so much that sampling every {MAX_TURN} rad of its turn gives \
-             more than {MAX_SAMPLES} samples"
+            "path: the curve bends so much that sampling every {MAX_TURN} rad of its turn and \
+             {:e} 1/m of its curvature gives more than {MAX_SAMPLES} samples",
+            scale[2]
         ));
     }
     let mut position = memory::with_capacity("trajectory samples", samples)?;
@@ -356,7 +369,7 @@ pub fn time_parametrize_curve(
             let (u, s) = if j == counts[k] {
                 (1.0, piece.length())
             } else {
-                piece.at_length(piece.at_measure(j as f64 / counts[k] as f64, step, MAX_TURN))
+                piece.at_length(piece.at_measure(j as f64 / counts[k] as f64, scale))
             };
             // Arcs finer than the quadrature's precision collapse: no empty interval.
             if s <= s0 {
@@ -639,7 +652,22 @@ pub fn check(points: &[[f64; 3]], t: Option<&[f64]>, limits: &Limits) -> Result<
     )?;
     // What the data's own rounding leaves open: the relative uncertainty of each piece's
     // duration and length (a few ulps of the times and coordinates at hand), and so of its
-    // speed. A value is a violation only when it is one for every value this leaves possible.
+    // speed. Where the samples turn by less than 90 degrees they may be samples of a curve:
+    // the piece may be the arc over its chord, up to 1 / cos(turn / 2) - 1 longer for the
+    // larger turn at its ends. A value is a violation only when it is one for every value this
+    // leaves possible.
+    let bend = |i: usize| {
+        if i == 0 || i + 1 >= points.len() {
+            return 0.0;
+        }
+        let (u, w) = (sub(points[i], points[i - 1]), sub(points[i + 1], points[i]));
+        let a = norm(cross(u, w)).atan2(dot(u, w));
+        if a < 0.5 * std::f64::consts::PI {
+            1.0 / (0.5 * a).cos() - 1.0
+        } else {
+            0.0
+        }
+    };
     let spread = memory::collect(
         "limit check",
         pieces,
@@ -648,6 +676,7 @@ pub fn check(points: &[[f64; 3]], t: Option<&[f64]>, limits: &Limits) -> Result<
             ulps(t[i], t[i + 1]) / dt[i]
                 + ulps(magnitude(points[i]), magnitude(points[i + 1]))
                     / dist(points[i], points[i + 1]).max(f64::MIN_POSITIVE)
+                + bend(i).max(bend(i + 1))
         }),
     )?;
     let low = |i: usize| w[i] * (1.0 - spread[i]).max(0.0);
