@@ -1,7 +1,10 @@
 """Mission files out: a path in cell units, placed on the Earth by a :class:`uavplan.geo.GeoFrame`,
 as the MAVLink waypoint text format (``QGC WPL 110``), a QGroundControl ``.plan`` file or a
 GeoJSON LineString; a ``.plan`` file also carries GeoJSON zones as its geofence's exclusion
-polygons, and a ROS 2 bag takes the path as a ``nav_msgs/Path``.
+polygons, and a ROS 2 bag takes the path as a ``nav_msgs/Path``. A trajectory's sampled
+setpoints (time, position, velocity, acceleration, yaw) go out as CSV or NumPy
+(:func:`write_setpoints`) and into its GeoJSON; its mission waypoints are its samples thinned
+to within a tolerance (:func:`mission_waypoints`).
 
 The mission's waypoints are the path's corners (:func:`mission_waypoints` drops the points that
 lie on the straight line between their neighbours, so a raw grid path gives its turns; pass the
@@ -36,13 +39,16 @@ __all__ = [
     "FencePolygon",
     "MissionItem",
     "QgcPlan",
+    "SETPOINT_COLUMNS",
     "load_qgc_plan",
     "mission_items",
     "mission_waypoints",
+    "setpoints",
     "write_bag_map",
     "write_bag_path",
     "write_geojson",
     "write_qgc_plan",
+    "write_setpoints",
     "write_waypoints",
 ]
 
@@ -102,23 +108,33 @@ class MissionItem:
 
 
 def mission_waypoints(
-    path: Any, frame: GeoFrame, *, max_spacing: Optional[float] = None, max_count: Optional[int] = None
+    path: Any,
+    frame: GeoFrame,
+    *,
+    max_spacing: Optional[float] = None,
+    max_count: Optional[int] = None,
+    tolerance: float = 0.5,
 ) -> np.ndarray:
     """The waypoints a mission flies for ``path``: its first and last points and every corner.
 
     Collinear interior points are dropped, and extra points are added evenly along any leg
-    longer than ``max_spacing`` metres.
+    longer than ``max_spacing`` metres. A trajectory's samples are first thinned
+    (Douglas-Peucker in East-North-Up metres) so that the waypoints' polyline passes within
+    ``tolerance`` metres of every sample.
 
     Parameters
     ----------
-    path : array_like or result
-        The path in cell coordinates, (N, 2) or (N, 3), or a result with a ``path``.
+    path : array_like or result or uavplan.flight.Trajectory
+        The path in cell coordinates, (N, 2) or (N, 3), a result with a ``path``, or a
+        trajectory.
     frame : uavplan.geo.GeoFrame
         Where the cells are on the Earth.
     max_spacing : float, optional
         The longest leg in metres.
     max_count : int, optional
         The most waypoints allowed (flight controllers bound mission sizes).
+    tolerance : float, default 0.5
+        For a trajectory: metres its waypoints' polyline may stray from its samples.
 
     Returns
     -------
@@ -145,6 +161,8 @@ def mission_waypoints(
     9
     """
     pts, frame = _path(path), _frame(frame)
+    if _is_trajectory(path):
+        pts = pts[_thinned(_placed(frame.to_enu, pts), positive("tolerance", tolerance))]
     keep = [0]
     for i in range(1, len(pts) - 1):
         a, b, c = pts[keep[-1]], pts[i], pts[i + 1]
@@ -189,6 +207,7 @@ def mission_items(
     acceptance_radius: float = 0.0,
     max_spacing: Optional[float] = None,
     max_count: Optional[int] = None,
+    tolerance: float = 0.5,
 ) -> tuple[MissionItem, list[MissionItem]]:
     """The home position and the MAVLink mission items for ``path``.
 
@@ -216,6 +235,8 @@ def mission_items(
         As for :func:`mission_waypoints`.
     max_count : int, optional
         As for :func:`mission_waypoints`.
+    tolerance : float, default 0.5
+        As for :func:`mission_waypoints` (a trajectory's samples thinned).
 
     Returns
     -------
@@ -245,7 +266,7 @@ def mission_items(
     >>> [i.command for i in items], home.alt, items[1].alt
     ([22, 16, 16, 21], 488.0, 10.0)
     """
-    waypoints = mission_waypoints(path, frame, max_spacing=max_spacing, max_count=max_count)
+    waypoints = mission_waypoints(path, frame, max_spacing=max_spacing, max_count=max_count, tolerance=tolerance)
     if len(waypoints) < 2:
         raise ValueError("path: a mission needs at least two distinct points")
     geo = _placed(frame.to_geodetic, waypoints)
@@ -614,7 +635,8 @@ def write_geojson(path: Any, frame: GeoFrame, file: PathLike, *, times: Any = No
     """Write a path as a GeoJSON Feature (RFC 7946) whose geometry is a LineString.
 
     Positions are [longitude, latitude, altitude]; ``times``, the altitudes and the length in
-    metres go into the properties.
+    metres go into the properties, and for a trajectory its setpoints' East-North-Up
+    velocities and accelerations and their yaw (as :func:`setpoints`).
 
     Parameters
     ----------
@@ -672,6 +694,11 @@ def write_geojson(path: Any, frame: GeoFrame, file: PathLike, *, times: Any = No
         if t.shape != (len(pts),) or not np.isfinite(t).all() or (np.diff(t) < 0).any():
             raise ValueError(f"times: expected {len(pts)} finite non-decreasing seconds, one per point, got shape {t.shape}")
         properties["times_s"] = [float(v) for v in t]
+    if _is_trajectory(path):
+        rows = setpoints(path, frame)
+        for key, columns in (("velocities_m_s", slice(4, 7)), ("accelerations_m_s2", slice(7, 10))):
+            properties[key] = rows[:, columns].tolist()
+        properties["yaw_rad"] = rows[:, 10].tolist()
     _finite_output("path", [*geo.ravel().tolist(), properties["length_m"]])
     doc = {
         "type": "Feature",
@@ -680,6 +707,170 @@ def write_geojson(path: Any, frame: GeoFrame, file: PathLike, *, times: Any = No
     }
     Path(file).write_text(json.dumps(doc, allow_nan=False))
     return doc
+
+
+
+# --- Setpoints ---------------------------------------------------------------------------------
+
+#: The columns of :func:`setpoints` and :func:`write_setpoints`, units in the names: seconds,
+#: East-North-Up metres from the frame's origin (the trajectory's own metres without a frame),
+#: m/s, m/s^2, and the yaw in radians counter-clockwise from East (+x without a frame).
+SETPOINT_COLUMNS = ("t_s", "x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s", "ax_m_s2", "ay_m_s2", "az_m_s2", "yaw_rad")
+
+
+def setpoints(trajectory: Any, frame: Optional[GeoFrame] = None) -> np.ndarray:
+    """A trajectory's samples as setpoints: time, position, velocity, acceleration and yaw.
+
+    Parameters
+    ----------
+    trajectory : uavplan.flight.Trajectory
+        The trajectory (:func:`uavplan.flight.time_parametrize`).
+    frame : uavplan.geo.GeoFrame, optional
+        Where its cells are on the Earth: positions become East-North-Up metres from the
+        frame's origin, velocities and accelerations are turned by its ``yaw_deg``. It must
+        have the trajectory's own cell sizes. Without it, the trajectory's own metres.
+
+    Returns
+    -------
+    numpy.ndarray of float64, shape (N, 11)
+        One row per sample, the columns :data:`SETPOINT_COLUMNS`. The yaw is the heading of
+        the velocity; at rest it keeps the last heading in motion (before the vehicle first
+        moves, the first; 0 for a trajectory that never moves horizontally).
+
+    Raises
+    ------
+    TypeError
+        If ``trajectory`` is not a Trajectory or ``frame`` not a GeoFrame.
+    ValueError
+        If the frame's cell sizes are not the trajectory's.
+
+    Examples
+    --------
+    >>> from uavplan import export
+    >>> from uavplan.flight import Vehicle, time_parametrize
+    >>> quad = Vehicle(max_speed=3.0, max_accel=1.5, max_climb_rate=1.0, max_descent_rate=0.8)
+    >>> rows = export.setpoints(time_parametrize([[0, 0], [0, 10]], quad))
+    >>> rows.shape[1], float(rows[-1, 2]), float(rows[:, 5].max()), round(float(rows[0, 10]), 6)
+    (11, 10.0, 3.0, 1.570796)
+    """
+    if not _is_trajectory(trajectory):
+        raise TypeError(f"trajectory: expected a uavplan.flight.Trajectory, got {type(trajectory).__name__}")
+    position, velocity, acceleration = trajectory.position, trajectory.velocity, trajectory.acceleration
+    if frame is not None:
+        cells = trajectory.cells
+        enu = _placed(_frame(frame).to_enu, cells)
+        turn = np.eye(3)
+        c, s = math.cos(math.radians(frame.yaw_deg)), math.sin(math.radians(frame.yaw_deg))
+        turn[:2, :2] = [[c, -s], [s, c]]
+        moved = (position - position[0]) @ turn.T
+        if cells.shape[1] == 2:
+            moved[:, 2] = enu[:, 2] - enu[0, 2]
+        if not np.allclose(enu - enu[0], moved, rtol=1e-9, atol=1e-9 * (1.0 + np.abs(moved).max())):
+            raise ValueError(
+                "frame: its cell sizes (cell_size, vertical_cell) are not the trajectory's; accepted: the frame "
+                "with the cell_size and vertical_cell passed to time_parametrize"
+            )
+        position, velocity, acceleration = enu, velocity @ turn.T, acceleration @ turn.T
+    return np.column_stack([trajectory.t, position, velocity, acceleration, _yaw(velocity)])
+
+
+def write_setpoints(trajectory: Any, file: PathLike, frame: Optional[GeoFrame] = None) -> np.ndarray:
+    """Write a trajectory's :func:`setpoints` as CSV (``.csv``) or NumPy (``.npy``).
+
+    The CSV has a header row naming the columns with their units (:data:`SETPOINT_COLUMNS`)
+    and one row per sample at full precision; the ``.npy`` file holds a structured array whose
+    fields are those columns.
+
+    Parameters
+    ----------
+    trajectory : uavplan.flight.Trajectory
+        The trajectory.
+    file : str or os.PathLike
+        Where to write, ending in ``.csv`` or ``.npy``.
+    frame : uavplan.geo.GeoFrame, optional
+        As in :func:`setpoints`.
+
+    Returns
+    -------
+    numpy.ndarray of float64, shape (N, 11)
+        The setpoints written.
+
+    Raises
+    ------
+    ValueError
+        If ``file`` ends otherwise, or as :func:`setpoints`.
+    OSError
+        If the file cannot be written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> from uavplan import export
+    >>> from uavplan.flight import Vehicle, time_parametrize
+    >>> quad = Vehicle(max_speed=3.0, max_accel=1.5, max_climb_rate=1.0, max_descent_rate=0.8)
+    >>> out = Path(tempfile.mkdtemp()) / "setpoints.csv"
+    >>> rows = export.write_setpoints(time_parametrize([[0, 0], [10, 0]], quad), out)
+    >>> out.read_text().splitlines()[0]
+    't_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,ax_m_s2,ay_m_s2,az_m_s2,yaw_rad'
+    >>> bool(np.array_equal(np.loadtxt(out, delimiter=",", skiprows=1), rows))
+    True
+    """
+    rows = setpoints(trajectory, frame)
+    target = Path(file)
+    if target.suffix == ".csv":
+        np.savetxt(target, rows, delimiter=",", header=",".join(SETPOINT_COLUMNS), comments="", fmt="%.17g")
+    elif target.suffix == ".npy":
+        table = np.zeros(len(rows), dtype=[(name, np.float64) for name in SETPOINT_COLUMNS])
+        for i, name in enumerate(SETPOINT_COLUMNS):
+            table[name] = rows[:, i]
+        np.save(target, table)
+    else:
+        raise ValueError(f"file: expected a name ending in .csv or .npy, got {target.name!r}")
+    return rows
+
+
+def _is_trajectory(obj: Any) -> bool:
+    from .flight import Trajectory
+
+    return isinstance(obj, Trajectory)
+
+
+def _yaw(velocity: np.ndarray) -> np.ndarray:
+    """The heading of each velocity (radians from +x); at rest the last one in motion (before
+    the vehicle first moves, the first)."""
+    moving = np.hypot(velocity[:, 0], velocity[:, 1]) > 0
+    if not moving.any():
+        return np.zeros(len(velocity))
+    last = np.maximum.accumulate(np.where(moving, np.arange(len(velocity)), -1))
+    last[last < 0] = np.flatnonzero(moving)[0]
+    return np.arctan2(velocity[last, 1], velocity[last, 0])
+
+
+def _thinned(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Indices of the points Douglas-Peucker keeps: every point within ``tolerance`` of the
+    polyline through the kept ones (metres)."""
+    keep = np.zeros(len(points), dtype=bool)
+    keep[[0, -1]] = True
+    spans = [(0, len(points) - 1)]
+    while spans:
+        a, b = spans.pop()
+        if b - a < 2:
+            continue
+        chord = points[b] - points[a]
+        inner = points[a + 1 : b] - points[a]
+        size = float(np.linalg.norm(chord))
+        if size > 0:
+            along = np.clip(inner @ chord / size**2, 0.0, 1.0)
+            gap = np.linalg.norm(inner - along[:, None] * chord, axis=1)
+        else:
+            gap = np.linalg.norm(inner, axis=1)
+        worst = int(np.argmax(gap))
+        if gap[worst] > tolerance:
+            keep[a + 1 + worst] = True
+            spans += [(a, a + 1 + worst), (a + 1 + worst, b)]
+    return np.flatnonzero(keep)
 
 
 def _path(path: Any) -> np.ndarray:
