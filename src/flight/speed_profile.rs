@@ -270,6 +270,9 @@ const MAX_TURN: f64 = 0.02;
 /// Most change of v^2 kappa between two samples of a curve, at `max_speed`, as a fraction of
 /// `max_lateral_accel`.
 const CHANGE: f64 = 0.02;
+/// Relative tolerance of a curve's evaluated curvature against `min_turn_radius` (the
+/// curvature vector of a nearly straight rational piece loses digits to cancellation).
+const CURVATURE_TOLERANCE: f64 = 1e-6;
 /// Turns between two pieces' end tangents above this angle (radians) are corners.
 const CORNER: f64 = 1e-6;
 /// Points of every interval between samples (its ends included) at which the curvature and
@@ -416,7 +419,7 @@ pub fn time_parametrize_curve(
         limit[i] = limit[i].min(v);
         limit[i + 1] = limit[i + 1].min(v);
         if let Some(r) = limits.min_turn_radius {
-            if kappa * r > 1.0 + TOLERANCE {
+            if kappa * r > 1.0 + CURVATURE_TOLERANCE {
                 violations.push(Violation {
                     index: i,
                     kind: LimitKind::TurnRadius,

@@ -12,7 +12,8 @@
 //! move's cells is excluded, since they are free in I_r (r > 0). The outside's distance is
 //! concave along each axis, so it is also smallest at a corner.
 //!
-//! The inflation is computed once per call, O(N r) (nothing is cached on the grid yet).
+//! The inflation is computed once per call, O(N r) (nothing is cached on the grid yet); its time
+//! is counted in every outcome's `elapsed_s` (docs/interpretation.md, "Results").
 use super::astar::{astar_with, MoveCosts, SearchOptions, SearchOutcome};
 use super::workspace::{Workspace, WorkspacePool};
 use crate::error::Result;
@@ -21,12 +22,14 @@ use crate::grid::OccupancyGrid;
 use crate::interrupt::Interrupt;
 use crate::invalid;
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// A grid prepared for planning with `radius`: the exact inflation when radius > 0.
 pub struct RadiusGrid<'g> {
     grid: &'g OccupancyGrid,
     inflated: Option<OccupancyGrid>,
     radius: f64,
+    inflation_s: f64,
 }
 
 /// Validates `radius` (finite, >= 0) and the corner rule (radius > 0 needs no corner cutting,
@@ -52,7 +55,8 @@ fn too_close(what: &str, p: &[i64], clear: f64, radius: f64) -> crate::CoreError
     let cell: Vec<String> = p.iter().map(i64::to_string).collect();
     invalid!(
         "{what}: cell ({}) is closer than radius {radius} to an obstacle or the grid's border \
-         (its clearance is {clear:.4}); pick a cell with clearance >= radius or a smaller radius",
+         (its clearance is {clear:.4} cells); pick a cell with clearance >= radius \
+         (uavplan.nearest_free(grid, cell, radius=...)) or a smaller radius",
         cell.join(", ")
     )
 }
@@ -86,14 +90,27 @@ impl<'g> RadiusGrid<'g> {
         stop: &Interrupt,
     ) -> Result<Self> {
         check_radius(radius, corner_cutting)?;
+        let clock = Instant::now();
         let inflated = (radius > 0.0)
             .then(|| inflate_to_squares(grid, radius, stop))
             .transpose()?;
+        let inflation_s = if inflated.is_some() {
+            clock.elapsed().as_secs_f64()
+        } else {
+            0.0
+        };
         Ok(Self {
             grid,
             inflated,
             radius,
+            inflation_s,
         })
+    }
+
+    /// The time the inflation took, seconds (0 without a radius): every search on this grid
+    /// counts it in its `elapsed_s`, so a query's time is what answering it took.
+    pub fn inflation_s(&self) -> f64 {
+        self.inflation_s
     }
 
     /// The grid the search runs on.
@@ -143,7 +160,9 @@ impl<'g> RadiusGrid<'g> {
         stop: &Interrupt,
     ) -> Result<SearchOutcome> {
         self.check_ends(start, goals, stop)?;
-        astar_with(self.planning(), costs, start, goals, options, ws, stop)
+        let mut out = astar_with(self.planning(), costs, start, goals, options, ws, stop)?;
+        out.elapsed_s += self.inflation_s;
+        Ok(out)
     }
 
     /// Checks a query's start and goals (`check`), after polling `stop`.
@@ -215,6 +234,29 @@ mod tests {
 
     fn cells_to_points(path: &[[usize; 3]]) -> Vec<[f64; 3]> {
         path.iter().map(|c| c.map(|v| v as f64)).collect()
+    }
+
+    #[test]
+    fn elapsed_counts_the_inflation() {
+        let g = grid2(60, &[[30, 30]]);
+        let stop = Interrupt::never();
+        let plain = RadiusGrid::new(&g, 0.0, false, &stop).unwrap();
+        assert_eq!(plain.inflation_s(), 0.0);
+        let rg = RadiusGrid::new(&g, 8.0, false, &stop).unwrap();
+        assert!(rg.inflation_s() > 0.0);
+        let mut ws = Workspace::default();
+        // The search of a start that is its goal takes next to nothing; its time still counts
+        // the inflation before it.
+        let out = rg
+            .astar(
+                &[10, 10],
+                &[10, 10],
+                &SearchOptions::default(),
+                &mut ws,
+                &stop,
+            )
+            .unwrap();
+        assert!(out.elapsed_s >= rg.inflation_s());
     }
 
     #[test]
