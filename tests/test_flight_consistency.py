@@ -130,7 +130,7 @@ def test_a_fillet_is_flown_as_its_arcs(waypoints, curvature):
     for u, w in zip(legs[:-1], legs[1:]):
         turn = math.atan2(abs(u[0] * w[1] - u[1] * w[0]), u @ w)
         length += (turn - 2 * math.tan(turn / 2)) / curvature
-    assert tr.length == pytest.approx(length, rel=1e-9)
+    assert tr.length == pytest.approx(length, rel=1e-6)  # an arc below 1e-6 of the coordinates is a point
 
 
 @SETTINGS

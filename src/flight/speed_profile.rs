@@ -273,6 +273,8 @@ const CHANGE: f64 = 0.02;
 /// Relative tolerance of a curve's evaluated curvature against `min_turn_radius` (the
 /// curvature vector of a nearly straight rational piece loses digits to cancellation).
 const CURVATURE_TOLERANCE: f64 = 1e-6;
+/// Pieces shorter than this fraction of their coordinates' magnitude are points.
+const RESOLVED: f64 = 1e-6;
 /// Turns between two pieces' end tangents above this angle (radians) are corners.
 const CORNER: f64 = 1e-6;
 /// Points of every interval between samples (its ends included) at which the curvature and
@@ -305,9 +307,10 @@ pub fn time_parametrize_curve(
     for (i, p) in pieces.iter().enumerate() {
         stop.tick(i as u64)?;
         let piece = Piece::new(p, i)?;
-        // A piece no longer than the rounding of its coordinates has no direction to fly.
+        // A piece shorter than `RESOLVED` of its coordinates' magnitude is a point: its
+        // curvature is lost to rounding, so its turn is judged at the joint of its neighbours.
         let size = p.control.iter().fold(0.0f64, |m, q| m.max(magnitude(*q)));
-        if piece.length() > ROUNDING * size {
+        if piece.length() > RESOLVED * size {
             kept.push(piece);
         }
     }
