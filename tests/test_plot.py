@@ -225,3 +225,22 @@ def test_animation_of_a_flight_without_a_path_is_refused() -> None:
     assert result.status == "no_path"
     with pytest.raises(ValueError, match="result: nothing to animate"):
         method2.animation(grid, result)
+
+
+def test_the_profile_figure_draws_the_trajectory_against_its_limits() -> None:
+    from uavplan.flight import Vehicle, time_parametrize
+    from uavplan.plot import flight as flight_plot
+    from uavplan.postprocess import fillet
+
+    quad = Vehicle(max_speed=6.0, max_accel=2.0, max_climb_rate=1.0, max_descent_rate=0.8, max_lateral_accel=3.0)
+    tr = time_parametrize(fillet(np.zeros((40, 40)), [[2, 2], [30, 2], [30, 30]], max_curvature=0.2), quad, cell_size=2.0)
+    fig = flight_plot.profile_figure(tr)
+    speed_ax, accel_ax = fig.axes
+    lines = {line.get_label(): line for line in accel_ax.get_lines()}
+    lateral = lines["lateral"].get_ydata()
+    np.testing.assert_allclose(lines["magnitude"].get_ydata(), np.linalg.norm(tr.acceleration, axis=1))
+    assert lines["max_lateral_accel"].get_ydata()[0] == 3.0 and lines["max_accel"].get_ydata()[0] == 2.0
+    # The arc of 10 m (5 cells) is flown at the lateral limit: sqrt(3 * 10) m/s < max_speed.
+    assert lateral.max() == pytest.approx(3.0, rel=1e-6) and (lateral <= 3.0 * (1 + 1e-9)).all()
+    assert {"speed", "max_speed"} <= {line.get_label() for line in speed_ax.get_lines()}
+    plt.close(fig)

@@ -1,5 +1,5 @@
-"""Figures of a flight: the trajectory's speed profile against the vehicle's limits, and the
-mission drawn on its map (metres, map frame; a 3D map seen from above).
+"""Figures of a flight: the trajectory's speed and acceleration profiles against the vehicle's
+limits, and the mission drawn on its map (metres, map frame; a 3D map seen from above).
 
 matplotlib is imported inside the functions only, so ``import uavplan`` never needs it.
 """
@@ -13,14 +13,14 @@ if TYPE_CHECKING:
     from ..experiments.mission import Flight
     from ..flight import Trajectory
 
-__all__ = ["flight_figure", "plot_mission", "plot_speed_profile"]
+__all__ = ["flight_figure", "plot_acceleration_profile", "plot_mission", "plot_speed_profile", "profile_figure"]
 
 
 def plot_speed_profile(trajectory: Trajectory, *, ax: Any = None, title: str | None = None) -> Any:
     """Draw a trajectory's speed over time against its vehicle's limits.
 
     The speed (m/s) with the vehicle's ``max_speed`` (and ``min_speed`` when set), and the
-    vertical speed where the path climbs or descends.
+    vertical speed with the climb and descent rates where the path climbs or descends.
 
     Parameters
     ----------
@@ -57,11 +57,101 @@ def plot_speed_profile(trajectory: Trajectory, *, ax: Any = None, title: str | N
     climb = trajectory.velocity[:, 2]
     if np.abs(climb).max() > 0:
         ax.plot(trajectory.t, climb, color="tab:green", lw=1, label="vertical speed")
+        ax.axhline(v.max_climb_rate, color="tab:green", ls=":", lw=1, label="max_climb_rate")
+        ax.axhline(-v.max_descent_rate, color="tab:olive", ls=":", lw=1, label="-max_descent_rate")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("m/s")
     ax.set_title(title or f"{trajectory.duration:.1f} s over {trajectory.length:.1f} m")
     ax.legend(loc="lower right", fontsize=7)
     return ax
+
+def plot_acceleration_profile(trajectory: Trajectory, *, ax: Any = None, title: str | None = None) -> Any:
+    """Draw a trajectory's accelerations over time against its vehicle's limits.
+
+    The reported acceleration split along the velocity (tangential, signed) and across it
+    (lateral), with ``max_accel`` and ``max_lateral_accel``, and the magnitude against their
+    vector sum.
+
+    Parameters
+    ----------
+    trajectory : uavplan.flight.Trajectory
+        The trajectory.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure's axes by default.
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Examples
+    --------
+    >>> from uavplan.flight import Vehicle, time_parametrize
+    >>> from uavplan.plot import flight
+    >>> quad = Vehicle(max_speed=3.0, max_accel=1.5, max_climb_rate=1.0, max_descent_rate=0.8)
+    >>> ax = flight.plot_acceleration_profile(time_parametrize([[0, 0], [10, 0], [10, 5]], quad))
+    >>> ax.get_ylabel()
+    'm/s$^2$'
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 3))
+    v = trajectory.vehicle
+    a = trajectory.acceleration
+    speed = np.linalg.norm(trajectory.velocity, axis=1)
+    unit = trajectory.velocity / np.where(speed > 0, speed, 1.0)[:, None]
+    along = np.einsum("ij,ij->i", a, unit)
+    across = np.linalg.norm(a - along[:, None] * unit, axis=1)
+    lateral = v.max_lateral_accel or v.max_accel
+    ax.plot(trajectory.t, along, color="tab:blue", lw=1.2, label="tangential")
+    ax.plot(trajectory.t, across, color="tab:purple", lw=1.2, label="lateral")
+    ax.plot(trajectory.t, np.linalg.norm(a, axis=1), color="0.4", lw=0.8, label="magnitude")
+    ax.axhline(v.max_accel, color="tab:red", ls="--", lw=1, label="max_accel")
+    ax.axhline(-v.max_accel, color="tab:red", ls="--", lw=1)
+    ax.axhline(lateral, color="tab:orange", ls="--", lw=1, label="max_lateral_accel")
+    ax.axhline(float(np.hypot(v.max_accel, lateral)), color="0.4", ls=":", lw=1, label="vector sum of the limits")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("m/s$^2$")
+    if title:
+        ax.set_title(title)
+    ax.legend(loc="lower right", fontsize=7)
+    return ax
+
+
+def profile_figure(trajectory: Trajectory, *, title: str | None = None) -> Any:
+    """The speed profile above the acceleration profile, each against the vehicle's limits.
+
+    Parameters
+    ----------
+    trajectory : uavplan.flight.Trajectory
+        The trajectory.
+    title : str, optional
+        The top panel's title (default: the duration and length).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels, :func:`plot_speed_profile` and :func:`plot_acceleration_profile`.
+
+    Examples
+    --------
+    >>> from uavplan.flight import Vehicle, time_parametrize
+    >>> from uavplan.plot import flight
+    >>> quad = Vehicle(max_speed=3.0, max_accel=1.5, max_climb_rate=1.0, max_descent_rate=0.8)
+    >>> len(flight.profile_figure(time_parametrize([[0, 0], [10, 0]], quad)).axes)
+    2
+    """
+    import matplotlib.pyplot as plt
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    plot_speed_profile(trajectory, ax=top, title=title)
+    plot_acceleration_profile(trajectory, ax=bottom)
+    fig.tight_layout()
+    return fig
+
 
 
 def plot_mission(flight: Flight, *, ax: Any = None, title: str | None = None) -> Any:
