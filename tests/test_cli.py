@@ -361,3 +361,22 @@ def test_the_installed_command_runs_as_a_subprocess(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "uavplan.cli", "plan", str(DEPOT), *METRIC, "--out", str(tmp_path / "m.plan")],
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "--origin" in bad.stderr and "status:" not in bad.stdout
+
+
+def test_the_trajectory_option_flies_the_smoothed_curve(tmp_path, capsys):
+    import numpy as np
+    from uavplan.flight import Vehicle, time_parametrize
+    from uavplan.methods import improved_2d
+
+    grid = np.zeros((30, 30), bool)
+    grid[10:20, 5:25] = True
+    np.save(tmp_path / "g.npy", grid)
+    argv = ["plan", str(tmp_path / "g.npy"), "--start", "2,2", "--goal", "27,27", "--method", "improved_2d", "--cell-size", "2",
+            "--vehicle", "max_speed=5,max_accel=2,max_climb_rate=1,max_descent_rate=1", "--trajectory", "time_parametrize"]
+    assert cli.main(argv) == 0
+    printed = capsys.readouterr().out
+    expected = time_parametrize(improved_2d(grid, (2, 2), (27, 27)).smooth, Vehicle(5, 2, 1, 1), cell_size=2.0)
+    assert f"duration:   {expected.duration:.3f} s over {expected.length:.3f} m" in printed
+    with pytest.raises(SystemExit) as stopped:
+        cli.main([*argv[:-1], "fastest"])
+    assert stopped.value.code == 2 and "--trajectory" in capsys.readouterr().err

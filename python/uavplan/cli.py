@@ -108,7 +108,7 @@ def _plan(args: argparse.Namespace) -> int:
         if out.suffix in PATH_OUTPUTS:
             _write_path(out, grid, curve, query.metres, f"{Path(args.map).name}: {args.method}")
     if query.vehicle is not None:
-        return _fly(args, query, frame, grid, waypoints, curve)
+        return _fly(args, query, frame, grid, waypoints, curve, result)
     return 0
 
 
@@ -323,13 +323,12 @@ def _write_path(out: Path, grid, path, metres, title: str) -> None:
     print(f"written:    {out} ({PATH_OUTPUTS[out.suffix]}{'' if out.suffix == '.png' else ', ' + ('metres' if metres is not None else 'cells')})")
 
 
-def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve) -> int:
+def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve, result) -> int:
     """The trajectory of the vehicle along the path and the ``--out`` mission files."""
     from . import export
-    from .flight import time_parametrize
 
     vertical = frame.vertical_resolution if frame is not None and args.cell_size is None else None
-    trajectory = time_parametrize(curve, q.vehicle, cell_size=q.cell, vertical_cell=vertical)
+    trajectory = _trajectory(args.trajectory, q, result, curve, vertical)
     print(f"duration:   {trajectory.duration:.3f} s over {trajectory.length:.3f} m")
     print(f"feasible:   {'yes' if trajectory.feasible else 'no'}")
     for v in trajectory.violations[:10]:
@@ -354,6 +353,24 @@ def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve) -> 
             export.write_geojson(trajectory, q.earth, out, altitude=args.altitude if waypoints.shape[1] == 2 else 0.0)
         print(f"written:    {out} ({OUTPUTS[out.suffix]})")
     return 0 if trajectory.feasible else 3
+
+
+def _trajectory(kind: str, q: _Query, result, curve, vertical):
+    """``--trajectory``: the speed profile along the smoother's curve (the path's points when the
+    method keeps none), or the minimum-snap trajectory through the path's points."""
+    from . import flight
+
+    if kind == "min_snap":
+        return flight.min_snap(curve, q.vehicle, cell_size=q.cell, vertical_cell=vertical).sample(0.05)
+    smooth = getattr(result, "smooth", None)
+    return flight.time_parametrize(curve if smooth is None else smooth, q.vehicle, cell_size=q.cell, vertical_cell=vertical)
+
+
+def _trajectories() -> tuple[str, ...]:
+    """What ``--trajectory`` accepts: min_snap where this build has it."""
+    from . import flight
+
+    return ("time_parametrize",) + (("min_snap",) if hasattr(flight, "min_snap") else ())
 
 
 def _print_legs(waypoints, earth, acceptance_radius: float) -> None:
@@ -606,6 +623,13 @@ def _parser() -> argparse.ArgumentParser:
         help="fly the path: uavplan.flight.Vehicle limits as max_speed=5,max_accel=2,max_climb_rate=2,max_descent_rate=1[,...] "
         "(default with --out: a small quadrotor); prints the trajectory's duration and every limit it breaks "
         "(exit code 3 when it breaks one)",
+    )
+    plan.add_argument(
+        "--trajectory",
+        default="time_parametrize",
+        choices=_trajectories(),
+        help="how --vehicle flies the path: time_parametrize (default: the fastest speed profile along the smoothed "
+        "curve itself) or min_snap (a minimum-snap polynomial through the path's points, where available)",
     )
     plan.add_argument("--cell-size", type=float, default=None, help="metres per cell (default: the map's own resolution)")
     plan.add_argument("--origin", type=_floats(3), default=None, help="LAT,LON,ALT of the map frame's origin (cell 0,0 without a frame)")
