@@ -328,7 +328,7 @@ def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve, res
     from . import export
 
     vertical = frame.vertical_resolution if frame is not None and args.cell_size is None else None
-    trajectory = _trajectory(args.trajectory, q, result, curve, vertical)
+    trajectory = _trajectory(args.trajectory, q, result, curve, waypoints, grid, vertical)
     print(f"duration:   {trajectory.duration:.3f} s over {trajectory.length:.3f} m")
     print(f"feasible:   {'yes' if trajectory.feasible else 'no'}")
     for v in trajectory.violations[:10]:
@@ -355,13 +355,15 @@ def _fly(args: argparse.Namespace, q: _Query, frame, grid, waypoints, curve, res
     return 0 if trajectory.feasible else 3
 
 
-def _trajectory(kind: str, q: _Query, result, curve, vertical):
+def _trajectory(kind: str, q: _Query, result, curve, waypoints, grid, vertical):
     """``--trajectory``: the speed profile along the smoother's curve (the path's points when the
-    method keeps none), or the minimum-snap trajectory through the path's points."""
+    method keeps none), or the minimum-snap trajectory through the mission's waypoints inside
+    their corridor on the grid, sampled at its default step."""
     from . import flight
 
     if kind == "min_snap":
-        return flight.min_snap(curve, q.vehicle, cell_size=q.cell, vertical_cell=vertical).sample(0.05)
+        snap = flight.min_snap(waypoints, q.vehicle, grid=grid, radius=q.radius, cell_size=q.cell, vertical_cell=vertical)
+        return snap.sample()
     smooth = getattr(result, "smooth", None)
     return flight.time_parametrize(curve if smooth is None else smooth, q.vehicle, cell_size=q.cell, vertical_cell=vertical)
 
@@ -629,7 +631,8 @@ def _parser() -> argparse.ArgumentParser:
         default="time_parametrize",
         choices=_trajectories(),
         help="how --vehicle flies the path: time_parametrize (default: the fastest speed profile along the smoothed "
-        "curve itself) or min_snap (a minimum-snap polynomial through the path's points, where available)",
+        "curve itself) or min_snap (a minimum-snap polynomial through the mission's waypoints in their corridor, "
+        "where available)",
     )
     plan.add_argument("--cell-size", type=float, default=None, help="metres per cell (default: the map's own resolution)")
     plan.add_argument("--origin", type=_floats(3), default=None, help="LAT,LON,ALT of the map frame's origin (cell 0,0 without a frame)")
