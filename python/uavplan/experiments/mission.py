@@ -139,7 +139,7 @@ def ros_flight(
     result = improved_2d(m.grid, s, g, radius=r)
     if not result.found:
         raise ValueError(f"goal: no path from {tuple(start)} to {tuple(goal)} m keeps radius {radius} m on {yaml_path}")
-    trajectory = time_parametrize(result.smooth.points, vehicle, cell_size=m.frame.resolution)
+    trajectory = time_parametrize(result, vehicle, cell_size=m.frame.resolution)
     geo = GeoFrame.on_map(m.frame, *origin)
     return _flight(m.grid, m.frame, geo, result, result.pruned, trajectory, out, altitude=altitude, takeoff_altitude=altitude)
 
