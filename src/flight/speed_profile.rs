@@ -1011,6 +1011,65 @@ mod tests {
         assert!(p.violations.iter().any(|v| v.kind == LimitKind::MinSpeed));
     }
 
+    /// A quarter circle of radius `r` from (r, 0) to (0, r) as one rational quadratic.
+    fn quarter(r: f64) -> CurvePiece {
+        CurvePiece {
+            control: vec![[r, 0.0, 0.0], [r, r, 0.0], [0.0, r, 0.0]],
+            weights: vec![1.0, 0.5f64.sqrt(), 1.0],
+        }
+    }
+
+    #[test]
+    fn a_curve_is_flown_on_itself_at_the_lateral_limit() {
+        // Radius 20 m, a_lat = 2: sqrt(40) m/s on the arc, every sample on the circle.
+        let v = 40f64.sqrt();
+        let p = time_parametrize_curve(
+            &[quarter(20.0)],
+            &quad(),
+            v,
+            v,
+            Some(1.0),
+            &Interrupt::never(),
+        )
+        .unwrap();
+        assert!((p.length - 10.0 * std::f64::consts::PI).abs() < 1e-9);
+        for (q, a) in p.position.iter().zip(&p.acceleration) {
+            assert!((norm(*q) - 20.0).abs() < 1e-9);
+            assert!((norm(*a) - 2.0).abs() < 1e-6, "{a:?}");
+        }
+        assert!(p.speed.iter().all(|&s| (s - v).abs() < 1e-9));
+    }
+
+    #[test]
+    fn a_joint_where_the_tangent_turns_is_a_corner() {
+        let line = |a: [f64; 3], b: [f64; 3]| CurvePiece {
+            control: vec![a, b],
+            weights: vec![1.0, 1.0],
+        };
+        let pieces = [
+            line([0.0; 3], [10.0, 0.0, 0.0]),
+            line([10.0, 0.0, 0.0], [20.0, 1.0, 0.0]),
+        ];
+        let p =
+            time_parametrize_curve(&pieces, &quad(), 0.0, 0.0, None, &Interrupt::never()).unwrap();
+        let joint = p
+            .position
+            .iter()
+            .position(|q| *q == [10.0, 0.0, 0.0])
+            .unwrap();
+        assert_eq!(p.speed[joint], 0.0);
+        let plane = Limits {
+            min_turn_radius: Some(5.0),
+            ..quad()
+        };
+        let p =
+            time_parametrize_curve(&pieces, &plane, 0.0, 0.0, None, &Interrupt::never()).unwrap();
+        assert!(p
+            .violations
+            .iter()
+            .any(|v| v.kind == LimitKind::TurnRadius && v.value == 0.0));
+    }
+
     #[test]
     fn climbing_is_limited_by_the_climb_rate() {
         // Slope 1 (45 degrees): vertical speed v / sqrt 2 <= 3, so v <= 3 sqrt 2.
