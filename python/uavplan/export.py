@@ -694,8 +694,9 @@ def write_geojson(path: Any, frame: GeoFrame, file: PathLike, *, times: Any = No
     """Write a path as a GeoJSON Feature (RFC 7946) whose geometry is a LineString.
 
     Positions are [longitude, latitude, altitude]; ``times``, the altitudes and the length in
-    metres go into the properties, and for a trajectory its setpoints' East-North-Up
-    velocities and accelerations and their yaw (as :func:`setpoints`).
+    metres go into the properties, and for a trajectory placed by a frame with its own cell
+    sizes its setpoints' East-North-Up velocities and accelerations and their yaw (as
+    :func:`setpoints`; another frame's metres are not the trajectory's, so they are left out).
 
     Parameters
     ----------
@@ -753,7 +754,7 @@ def write_geojson(path: Any, frame: GeoFrame, file: PathLike, *, times: Any = No
         if t.shape != (len(pts),) or not np.isfinite(t).all() or (np.diff(t) < 0).any():
             raise ValueError(f"times: expected {len(pts)} finite non-decreasing seconds, one per point, got shape {t.shape}")
         properties["times_s"] = [float(v) for v in t]
-    if _is_trajectory(path):
+    if _is_trajectory(path) and _placed_trajectory(path, frame) is not None:
         rows = setpoints(path, frame)
         for key, columns in (("velocities_m_s", slice(4, 7)), ("accelerations_m_s2", slice(7, 10))):
             properties[key] = rows[:, columns].tolist()
@@ -816,20 +817,14 @@ def setpoints(trajectory: Any, frame: Optional[GeoFrame] = None) -> np.ndarray:
         raise TypeError(f"trajectory: expected a uavplan.flight.Trajectory, got {type(trajectory).__name__}")
     position, velocity, acceleration = trajectory.position, trajectory.velocity, trajectory.acceleration
     if frame is not None:
-        cells = trajectory.cells
-        enu = _placed(_frame(frame).to_enu, cells)
-        turn = np.eye(3)
-        c, s = math.cos(math.radians(frame.yaw_deg)), math.sin(math.radians(frame.yaw_deg))
-        turn[:2, :2] = [[c, -s], [s, c]]
-        moved = (position - position[0]) @ turn.T
-        if cells.shape[1] == 2:
-            moved[:, 2] = enu[:, 2] - enu[0, 2]
-        if not np.allclose(enu - enu[0], moved, rtol=1e-9, atol=1e-9 * (1.0 + np.abs(moved).max())):
+        placed = _placed_trajectory(trajectory, _frame(frame))
+        if placed is None:
             raise ValueError(
                 "frame: its cell sizes (cell_size, vertical_cell) are not the trajectory's; accepted: the frame "
                 "with the cell_size and vertical_cell passed to time_parametrize"
             )
-        position, velocity, acceleration = enu, velocity @ turn.T, acceleration @ turn.T
+        position, turn = placed
+        velocity, acceleration = velocity @ turn.T, acceleration @ turn.T
     return np.column_stack([trajectory.t, position, velocity, acceleration, _yaw(velocity)])
 
 
@@ -888,6 +883,22 @@ def write_setpoints(trajectory: Any, file: PathLike, frame: Optional[GeoFrame] =
     else:
         raise ValueError(f"file: expected a name ending in .csv or .npy, got {target.name!r}")
     return rows
+
+
+def _placed_trajectory(trajectory: Any, frame: GeoFrame) -> Optional[tuple[np.ndarray, np.ndarray]]:
+    """(ENU positions, the frame's rotation) of a trajectory's samples, or None when the frame's
+    cell sizes are not the trajectory's (its metres would not be the frame's)."""
+    cells, position = trajectory.cells, trajectory.position
+    enu = _placed(frame.to_enu, cells)
+    turn = np.eye(3)
+    c, s = math.cos(math.radians(frame.yaw_deg)), math.sin(math.radians(frame.yaw_deg))
+    turn[:2, :2] = [[c, -s], [s, c]]
+    moved = (position - position[0]) @ turn.T
+    if cells.shape[1] == 2:
+        moved[:, 2] = enu[:, 2] - enu[0, 2]
+    if not np.allclose(enu - enu[0], moved, rtol=1e-9, atol=1e-9 * (1.0 + np.abs(moved).max())):
+        return None
+    return enu, turn
 
 
 def _is_trajectory(obj: Any) -> bool:
