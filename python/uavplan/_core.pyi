@@ -289,10 +289,8 @@ def bezier(
 # (index, limit name, value, bound).
 _Limits: TypeAlias = tuple[float, float, float, float, Optional[float], Optional[float], float]
 _Violations: TypeAlias = list[tuple[int, str, float, float]]
-
-def time_parametrize(
-    path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: Optional[float]
-) -> tuple[
+# (t, position, speed, velocity, acceleration, length, violations).
+_Profile: TypeAlias = tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
@@ -300,7 +298,11 @@ def time_parametrize(
     npt.NDArray[np.float64],
     float,
     _Violations,
-]: ...
+]
+
+def time_parametrize(
+    path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: Optional[float]
+) -> _Profile: ...
 def time_parametrize_curve(
     controls: npt.NDArray[np.float64],
     weights: npt.NDArray[np.float64],
@@ -308,15 +310,7 @@ def time_parametrize_curve(
     start_speed: float,
     end_speed: float,
     max_step: Optional[float],
-) -> tuple[
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
-    float,
-    _Violations,
-]: ...
+) -> _Profile: ...
 def check_limits(
     path: npt.NDArray[np.float64], vehicle: _Limits, t: Optional[npt.NDArray[np.float64]] = None
 ) -> _Violations: ...

@@ -239,16 +239,8 @@ pub fn time_parametrize(
         n - 1,
         (0..n - 1).map(|i| dist(position[i], position[i + 1])),
     )?;
-    let speed = fastest(
-        &h,
-        limit,
-        start_speed,
-        end_speed,
-        limits,
-        &mut violations,
-        stop,
-    )?;
-    let t = times(&h, &speed)?;
+    let ends = (start_speed, end_speed);
+    let (speed, t) = fly(&h, limit, ends, limits, &mut violations, stop)?;
     let length = h.iter().sum();
     let velocity = velocities(&position, &speed)?;
     let acceleration = accelerations(&position, &speed, &kappa, limits.max_accel)?;
@@ -445,16 +437,8 @@ pub fn time_parametrize_curve(
             }
         }
     }
-    let speed = fastest(
-        &h,
-        limit,
-        start_speed,
-        end_speed,
-        limits,
-        &mut violations,
-        stop,
-    )?;
-    let t = times(&h, &speed)?;
+    let ends = (start_speed, end_speed);
+    let (speed, t) = fly(&h, limit, ends, limits, &mut violations, stop)?;
     let velocity = memory::collect(
         "trajectory samples",
         n,
@@ -572,6 +556,20 @@ fn fastest(
         }
     }
     Ok(speed)
+}
+
+/// The speeds ([`fastest`], from `ends.0` to `ends.1` m/s) and the sample times ([`times`]).
+fn fly(
+    h: &[f64],
+    limit: Vec<f64>,
+    ends: (f64, f64),
+    limits: &Limits,
+    violations: &mut Vec<Violation>,
+    stop: &Interrupt,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let speed = fastest(h, limit, ends.0, ends.1, limits, violations, stop)?;
+    let t = times(h, &speed)?;
+    Ok((speed, t))
 }
 
 /// The sample times of pieces of arc lengths `h` flown at constant acceleration between the
