@@ -153,8 +153,9 @@ class Trajectory:
     speed : numpy.ndarray of float64, shape (N,)
         m/s.
     velocity, acceleration : numpy.ndarray of float64, shape (N, 3)
-        m/s and m/s^2 (tangential, plus v^2 kappa toward the turn at the path's own turning
-        samples).
+        m/s and m/s^2 (tangential, plus v^2 kappa toward the turn: on a curve its curvature
+        vector, each sample's value the duration-weighted mean of its two intervals'; on points
+        at the path's own turning samples).
     duration : float
         Seconds.
     length : float
