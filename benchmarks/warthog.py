@@ -15,7 +15,9 @@ run the MovingAI rule (8-connected, no corner cutting); every cost is checked ag
 published optimum (warthog's sqrt 2 is a float, so its costs may differ by up to ~2e-5).
 
 Targets (issue 24, item 3): per query, uavplan's online JPS at or below warthog ``jps``; with
-``OccupancyGrid.precompute_jumps()`` (where the build has it), at or below ``jps2+``.
+``OccupancyGrid.precompute_jumps()`` (where the build has it), at or below ``jps2+``: after the
+online queries the same grid builds its JPS+ table (build time and bytes recorded beside warthog's
+preprocessing) and runs every query again (``algorithm`` "jps+").
 
 Maps: the six of the anchor's run (Milan_1_1024, brc202d, AcrosstheCape, 8room_000, maze512-1-0,
 random512-40-0) and the rest of the test suite's MovingAI sample (tests/test_movingai.py), every
@@ -61,7 +63,12 @@ SAMPLE_MAPS = (
 )
 QUICK_MAPS = ("brc202d", "8room_000", "arena")
 WARTHOG_ALGORITHMS = ("jps", "jps2", "jps2+")
-TOLERANCE = 1e-4  # warthog's float sqrt 2 over paths of up to ~2000 cells
+
+
+def tolerance(s) -> float:
+    """How far a cost may lie from the published optimum: warthog's float sqrt 2 (~2e-5 over the
+    longest paths); older-generation files print 6 significant digits (test_movingai.py)."""
+    return 1e-4 if s.decimals >= 8 else 5e-3
 
 
 def anchor_dir(given: str | None) -> Path | None:
@@ -122,7 +129,7 @@ def run_warthog(exe: Path, alg: str, map_path: Path, scen: list, repeat: int, wo
         inner = np.minimum(inner, rows[:, 3])
         wall = np.minimum(wall, rows[:, 4])
         expanded, cost = rows[:, 1], rows[:, 5]
-    bad = int(np.sum(np.abs(cost - [s.optimal for s in scen]) > TOLERANCE))
+    bad = int(np.sum(np.abs(cost - [s.optimal for s in scen]) > [tolerance(s) for s in scen]))
     return {
         "wall_us": (wall / 1e3).tolist(),
         "search_us": (inner / 1e3).tolist(),
@@ -146,8 +153,22 @@ def run_uavplan(grid: uavplan.OccupancyGrid, scen: list, repeat: int) -> dict:
         wall.append(best_wall * 1e6)
         inner.append(best_inner * 1e6)
         expanded.append(int(r.expanded))
-        bad += not (r.found and abs(r.cost - s.optimal) <= TOLERANCE)
-    return {"wall_us": wall, "search_us": inner, "expanded": expanded, "wrong_costs": bad, "algorithm": r.algorithm}
+        bad += not (r.found and abs(r.cost - s.optimal) <= tolerance(s))
+    longest = max(scen, key=lambda s: s.optimal)
+    uavplan.shortest_path(grid, longest.start, longest.goal)
+    trivial = math.inf
+    for _ in range(50):
+        t0 = time.perf_counter()
+        uavplan.shortest_path(grid, longest.start, longest.start)
+        trivial = min(trivial, time.perf_counter() - t0)
+    return {
+        "wall_us": wall,
+        "search_us": inner,
+        "expanded": expanded,
+        "wrong_costs": bad,
+        "algorithm": r.algorithm,
+        "trivial_after_longest_us": trivial * 1e6,
+    }
 
 
 def mean(v: list[float]) -> float:
@@ -163,14 +184,41 @@ def summary_line(row: dict, algs: tuple[str, ...]) -> str:
         w = mean(row["warthog"][a]["wall_us"])
         cells.append(f"{mean(u['wall_us']) / w:.2f} / {mean(u['search_us']) / w:.2f}")
     cells.append(f"{mean(u['expanded']):.0f} / " + " / ".join(f"{mean(row['warthog'][a]['expanded']):.0f}" for a in algs))
+    cells.append(f"{u['trivial_after_longest_us']:.1f}")
     cells.append(str(u["wrong_costs"] + sum(row["warthog"][a]["wrong_costs"] for a in algs)))
     return "| " + " | ".join(cells) + " |"
+
+
+def plus_line(row: dict) -> str:
+    """uavplan with precompute_jumps against warthog jps2+ (call and search time, expansions,
+    preprocessing)."""
+    u, w = row["uavplan_jps_plus"], row["warthog"]["jps2+"]
+    ww = mean(w["wall_us"])
+    cells = [
+        row["map"],
+        f"{ww:.1f}",
+        f"{mean(u['wall_us']):.1f}",
+        f"{mean(u['search_us']):.1f}",
+        f"{mean(u['wall_us']) / ww:.2f} / {mean(u['search_us']) / ww:.2f}",
+        f"{mean(u['expanded']):.0f} / {mean(w['expanded']):.0f}",
+        f"{u['build_ms']:.1f} / {w['preprocess_ms']:.1f}",
+        f"{u['bytes'] / 2**20:.1f}",
+        str(u["wrong_costs"]),
+    ]
+    return "| " + " | ".join(cells) + " |"
+
+
+PLUS_HEADER = (
+    "| map | warthog jps2+ µs | uavplan jps+ µs (call) | uavplan jps+ µs (search) | "
+    "uavplan jps+ / jps2+ (call / search) | expanded uavplan / jps2+ | build ms uavplan / warthog | "
+    "table MiB | wrong costs |\n|" + "---|" * 9
+)
 
 
 def header(algs: tuple[str, ...]) -> str:
     cols = ["map", "queries"] + [f"warthog {a} µs" for a in algs] + ["uavplan µs (call)", "uavplan µs (search)"]
     cols += [f"uavplan / {a} (call / search)" for a in algs]
-    cols += ["expanded uavplan / " + " / ".join(algs), "wrong costs"]
+    cols += ["expanded uavplan / " + " / ".join(algs), "trivial query after the longest, µs", "wrong costs"]
     return "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols)
 
 
@@ -203,6 +251,8 @@ def main() -> int:
     algs = WARTHOG_ALGORITHMS + (("jps+", "astar") if args.all else ())
     out = Path(args.out) if args.out else RESULTS / f"warthog{'-quick' if args.quick else ''}.json"
     rows = []
+    # With precompute_jumps (where the build has it), each map runs again on its JPS+ table.
+    plus = "jps2+" in algs and hasattr(uavplan.OccupancyGrid, "precompute_jumps")
     print(header(algs), flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         for stem in maps:
@@ -213,6 +263,10 @@ def main() -> int:
                 row["warthog"][a] = run_warthog(exe, a, map_path, scen, args.repeat, Path(tmp))
             grid = uavplan.OccupancyGrid(load_movingai(map_path))
             row["uavplan"] = run_uavplan(grid, scen, args.repeat)
+            if plus:
+                table = grid.precompute_jumps()
+                row["uavplan_jps_plus"] = run_uavplan(grid, scen, args.repeat)
+                row["uavplan_jps_plus"].update(build_ms=table.build_s * 1e3, bytes=table.bytes)
             rows.append(row)
             print(summary_line(row, algs), flush=True)
     totals = {
@@ -231,6 +285,10 @@ def main() -> int:
         "warthog": str(anchor),
     }
     out.parent.mkdir(parents=True, exist_ok=True)
+    if plus:
+        totals["jps+ / jps2+"] = sum(sum(r["uavplan_jps_plus"]["wall_us"]) for r in rows) / sum(
+            sum(r["warthog"]["jps2+"]["wall_us"]) for r in rows
+        )
     out.write_text(json.dumps({"meta": meta, "rows": rows, "total_ratio_call": totals}, indent=1))
     md = [
         f"# uavplan against warthog{' (quick)' if args.quick else ''}",
@@ -241,7 +299,8 @@ def main() -> int:
         "Python call on a prepared `OccupancyGrid` (argument checks and result arrays included), "
         "its *search* the core's own timer (`elapsed_s`); warthog's is its driver's wall time "
         "around `get_path` (C++). Ratios below 1 are uavplan faster. MovingAI rule (no corner "
-        "cutting); every cost checked against the published optimum.",
+        "cutting); every cost checked against the published optimum. The trivial query is uavplan's "
+        "start = goal call right after the map's longest query (best of 50).",
         "",
         header(algs),
         *(summary_line(r, algs) for r in rows),
@@ -251,6 +310,15 @@ def main() -> int:
         + ".",
         "",
     ]
+    if plus:
+        md[-3:-3] = [
+            "",
+            "With `OccupancyGrid.precompute_jumps()` (JPS+; the same queries on the same grid, "
+            "after the online ones), against warthog's `jps2+`:",
+            "",
+            PLUS_HEADER,
+            *(plus_line(r) for r in rows),
+        ]
     out.with_suffix(".md").write_text("\n".join(md))
     print("\n".join(md[-3:]))
     return 0

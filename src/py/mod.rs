@@ -32,6 +32,7 @@ impl From<CoreError> for PyErr {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyOccupancyGrid>()?;
+    m.add_class::<grid::PyJumpTable>()?;
     m.add_class::<cost_grid::PyCostGrid>()?;
     m.add_function(wrap_pyfunction!(search::cost_to_go, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
@@ -41,6 +42,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(geometry::line_of_sight, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::clearance, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::nearest_free, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry::widest_bottleneck, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::path_length, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::turning_angle, m)?)?;
     m.add_function(wrap_pyfunction!(

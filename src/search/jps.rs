@@ -1,7 +1,10 @@
 //! Jump-point search on 2D grids (Harabor & Grastien, AAAI 2011, "Online Graph Pruning for
-//! Pathfinding on Grid Maps"), block-based: straight jumps scan 64 cells of the bit tables at a
-//! time with `trailing_zeros`, vertical ones on the rotated table (Harabor & Grastien, ICAPS 2014,
-//! "Improving Jump Point Search"). Optimal octile paths under both corner rules:
+//! Pathfinding on Grid Maps"), block-based: straight jumps scan 55 cells of the bit tables per
+//! round, one unaligned load per row, with `trailing_zeros` (`leading_zeros` backwards), vertical
+//! ones on the rotated table (Harabor & Grastien, ICAPS 2014, "Improving Jump Point Search"). As
+//! warthog's `jps2` does, a diagonal jump generates the jump points its straight jumps find in
+//! place, and the search stops when the goal is generated (docs/interpretation.md, issue 24).
+//! Optimal octile paths under both corner rules:
 //! - no corner cutting (a diagonal needs its bounding box free): the revised rules of Harabor &
 //!   Grastien, SoCS 2012 ("The JPS Pathfinding System"): diagonal moves have no forced
 //!   neighbours; moving east, a cell whose north-west is blocked and north free forces north and
@@ -50,8 +53,15 @@ pub(super) const DIRS: [(isize, isize); 8] = [
     (-1, -1),
 ];
 
-fn dir_index(d: (isize, isize)) -> usize {
-    DIRS.iter().position(|&e| e == d).unwrap_or(0)
+/// The index of `d` in `DIRS`, by arithmetic (it runs for every successor).
+#[inline(always)]
+fn dir_index((dx, dy): (isize, isize)) -> usize {
+    let (west, south) = (usize::from(dx < 0), usize::from(dy < 0));
+    match (dx != 0, dy != 0) {
+        (true, false) => west,
+        (false, _) => 2 + south,
+        (true, true) => 4 + west + 2 * south,
+    }
 }
 
 /// Optimal octile path from `start` to `goal` on a 2D grid; errors name the argument.
@@ -153,6 +163,7 @@ impl Map<'_> {
     /// Directions to jump in from `(x, y)` reached in direction `arrived` (all eight from the
     /// start and from a cost boundary): the natural neighbours and the forced ones, as a bit set
     /// over `DIRS`.
+    #[inline]
     fn successors(&self, (x, y): (isize, isize), arrived: u8) -> u8 {
         if arrived == NO_PARENT || self.cost_boundary(x, y) {
             return u8::MAX;
@@ -192,7 +203,7 @@ impl Map<'_> {
     }
 
     /// Steps from `(x, y)` in direction `d` to the next jump point or the goal, if any.
-    #[inline]
+    #[inline(always)]
     fn jump(&self, (x, y): (isize, isize), d: (isize, isize)) -> Option<isize> {
         match d {
             (dx, 0) => self.jump_line(
@@ -220,7 +231,7 @@ impl Map<'_> {
     /// (`BitLines::span`, `span_back`: no bit reversal backwards): a dead end at the first
     /// blocked cell of the line, a jump point at the first cell that is not plain or has a
     /// forced neighbour in the lines beside it, or `target` (when `on_line`) if it comes first.
-    #[inline]
+    #[inline(always)]
     fn jump_line(
         &self,
         tables: (&BitLines, &BitLines),
@@ -351,6 +362,7 @@ impl Map<'_> {
     /// `D` itself is neither pushed nor expanded (its expansion would be those straight jumps
     /// and this walk). `D` is emitted itself only where it has more successors: the goal, a
     /// forced neighbour (corner cutting). Returns whether `emit` said stop (the goal).
+    #[inline(always)]
     fn walk_diagonal(
         &self,
         (mut x, mut y): (isize, isize),
@@ -645,29 +657,9 @@ pub(super) fn cells_between(jumps: &[[usize; 3]]) -> Result<Vec<[usize; 3]>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::test_grids::random_grid;
+    use crate::grid::test_grids::{random_grid, walk_cost};
     use crate::search::{astar, SearchOptions};
     use proptest::prelude::*;
-
-    /// Whether `path` is a walk of legal moves over free cells, and its cost.
-    fn walk_cost(grid: &OccupancyGrid, path: &[[usize; 3]], cc: bool) -> Option<f64> {
-        let free = |x: i64, y: i64| !grid.is_blocked([x, y, 0]);
-        let mut cost = 0.0;
-        for w in path.windows(2) {
-            let (a, b) = (w[0].map(|v| v as i64), w[1].map(|v| v as i64));
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let legal = dx.abs() <= 1
-                && dy.abs() <= 1
-                && (dx, dy) != (0, 0)
-                && free(b[0], b[1])
-                && (cc || (free(a[0] + dx, a[1]) && free(a[0], a[1] + dy)));
-            if !legal {
-                return None;
-            }
-            cost += if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 };
-        }
-        Some(cost)
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
@@ -705,6 +697,13 @@ mod tests {
                 let ends = |p: &[[usize; 3]]| (p[0], p[p.len() - 1]);
                 prop_assert_eq!(ends(&got.outcome.path), ends(&got.jump_points));
             }
+        }
+    }
+
+    #[test]
+    fn directions_index_themselves() {
+        for (i, &d) in DIRS.iter().enumerate() {
+            assert_eq!(dir_index(d), i);
         }
     }
 
