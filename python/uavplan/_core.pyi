@@ -40,6 +40,7 @@ __all__ = [
     "squared_distance_to_obstacles",
     "theta_star",
     "time_parametrize",
+    "time_parametrize_curve",
     "turning_angle",
     "validate_fusion_config",
     "widest_bottleneck",
@@ -215,7 +216,9 @@ def fillet(
     max_curvature: float,
     corner_cutting: bool = False,
     radius: float = 0.0,
-) -> tuple[npt.NDArray[np.float64], bool, bool, float, float, Optional[str]]: ...
+) -> tuple[
+    npt.NDArray[np.float64], bool, bool, float, float, Optional[str], npt.NDArray[np.float64], list[tuple[float, float, float]]
+]: ...
 
 # Method 2 (uavplan.methods.fusion wraps these; ``config`` is a uavplan.methods.fusion.FusionConfig).
 def validate_fusion_config(config: Any) -> None: ...
@@ -308,10 +311,8 @@ def bezier(
 # (index, limit name, value, bound).
 _Limits: TypeAlias = tuple[float, float, float, float, Optional[float], Optional[float], float]
 _Violations: TypeAlias = list[tuple[int, str, float, float]]
-
-def time_parametrize(
-    path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: Optional[float]
-) -> tuple[
+# (t, position, speed, velocity, acceleration, length, violations).
+_Profile: TypeAlias = tuple[
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
@@ -319,7 +320,19 @@ def time_parametrize(
     npt.NDArray[np.float64],
     float,
     _Violations,
-]: ...
+]
+
+def time_parametrize(
+    path: npt.NDArray[np.float64], vehicle: _Limits, start_speed: float, end_speed: float, max_step: Optional[float]
+) -> _Profile: ...
+def time_parametrize_curve(
+    controls: npt.NDArray[np.float64],
+    weights: npt.NDArray[np.float64],
+    vehicle: _Limits,
+    start_speed: float,
+    end_speed: float,
+    max_step: Optional[float],
+) -> _Profile: ...
 def check_limits(
     path: npt.NDArray[np.float64], vehicle: _Limits, t: Optional[npt.NDArray[np.float64]] = None
 ) -> _Violations: ...

@@ -67,6 +67,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fusion::validate_fusion_config, m)?)?;
     m.add_function(wrap_pyfunction!(fusion::segment_clearances, m)?)?;
     m.add_function(wrap_pyfunction!(flight::time_parametrize, m)?)?;
+    m.add_function(wrap_pyfunction!(flight::time_parametrize_curve, m)?)?;
     m.add_function(wrap_pyfunction!(flight::check_limits, m)?)?;
     m.add_function(wrap_pyfunction!(min_snap::corridor, m)?)?;
     m.add_function(wrap_pyfunction!(min_snap::min_snap, m)?)?;
