@@ -422,7 +422,6 @@ def _within_span(metres: np.ndarray, cell_size: float, vertical_cell: Optional[f
             f"cell_size: {cell_size!r} m per cell (vertical_cell {vertical_cell!r}) puts the path beyond {SPAN:g} m "
             f"from the origin; accepted: sizes that keep every coordinate within +-{SPAN:g} m"
         )
-    return cells, metres, scale
 
 
 #: A uniform cubic B-spline segment's control points (rows) as its cubic Bezier's (the paper's
