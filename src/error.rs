@@ -11,13 +11,37 @@ pub enum CoreError {
     OutOfBounds(String),
     /// A large buffer could not be allocated; names it and its size (maps to `MemoryError`).
     #[error("out of memory: {0}")]
-    OutOfMemory(String),
+    OutOfMemory(Allocation),
     /// The caller's `Interrupt` asked to stop (maps to the poll's error, `KeyboardInterrupt`).
     #[error("interrupted")]
     Interrupted,
 }
 
 pub type Result<T> = std::result::Result<T, CoreError>;
+
+/// What could not be allocated. It is put into words only when shown: a failed allocation
+/// happens at the cap of the address space, while the search still holds its other buffers,
+/// and building a message there could itself fail (an abort, seen under RLIMIT_AS).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Allocation {
+    pub what: &'static str,
+    pub items: usize,
+    pub item_bytes: usize,
+}
+
+impl std::fmt::Display for Allocation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let Allocation {
+            what,
+            items,
+            item_bytes,
+        } = *self;
+        match items.checked_mul(item_bytes) {
+            Some(b) => write!(f, "{what}: cannot allocate {b} bytes ({items} items)"),
+            None => write!(f, "{what}: {items} items exceed the address space"),
+        }
+    }
+}
 
 /// Shorthand for an `InvalidArgument` error built with `format!`.
 #[macro_export]
