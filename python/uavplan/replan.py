@@ -9,7 +9,8 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
-from ._args import cell, cell_rows, flag, integer, occupancy, real, values_for
+from ._args import cell as _cell
+from ._args import cell_rows, flag, integer, occupancy, real, values_for
 from .result import PlanResult
 
 __all__ = ["ReplanStats", "Replanner"]
@@ -31,6 +32,15 @@ class ReplanStats:
         Seconds of repair over all plans.
     plans : int
         The number of plans.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import uavplan
+    >>> rp = uavplan.Replanner(np.zeros((10, 10), dtype=bool), (0, 0), (9, 0))
+    >>> _ = rp.plan(); _ = rp.plan()
+    >>> rp.stats.plans, rp.stats.last_expanded <= rp.stats.total_expanded
+    (2, True)
     """
 
     last_expanded: int
@@ -151,8 +161,8 @@ class Replanner:
         self._radius = real("radius", radius)
         self._core = _core.Replanner(
             grid,
-            cell("start", start),
-            cell("goal", goal),
+            _cell("start", start),
+            _cell("goal", goal),
             connectivity=None if connectivity is None else integer("connectivity", connectivity),
             corner_cutting=flag("corner_cutting", corner_cutting),
             radius=self._radius,
@@ -176,6 +186,15 @@ class Replanner:
             On Ctrl-C during the repair.
         MemoryError
             If the search memory cannot be allocated.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import uavplan
+        >>> rp = uavplan.Replanner(np.zeros((10, 10), dtype=bool), (0, 0), (9, 0))
+        >>> r = rp.plan()
+        >>> r.status, r.cost, len(r.path)
+        ('found', 9.0, 10)
         """
         raw, blocked = self._core.plan()
         start, goal = self.start, self.goal
@@ -210,12 +229,26 @@ class Replanner:
             changed).
         TypeError
             If the cells are not integers or the values not numbers.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import uavplan
+        >>> rp = uavplan.Replanner(np.zeros((10, 10), dtype=bool), (0, 0), (9, 0))
+        >>> rp.update([(5, 0), (5, 1)], True)          # two cells seen blocked
+        >>> round(rp.plan().cost, 4)    # over (5, 2), no corner cut: 5 straight, 4 diagonal
+        10.6569
         """
         rows = cell_rows("cells", cells, self._ndim)
         self._core.update(rows, values_for("values", values, len(rows)))
 
-    def move_to(self, cell_: Sequence[int]) -> None:
-        """Moves the start to ``cell_`` (the vehicle flew there); the search is kept.
+    def move_to(self, cell: Sequence[int]) -> None:
+        """Moves the start to ``cell`` (the vehicle flew there); the search is kept.
+
+        Parameters
+        ----------
+        cell : sequence of int
+            The vehicle's cell now, free on the current map.
 
         Raises
         ------
@@ -223,13 +256,41 @@ class Replanner:
             If the cell is blocked (or closer than the radius to an obstacle) on the current map.
         IndexError
             If it lies outside the grid.
-        """
-        self._core.move_to(cell("cell", cell_))
 
-    def set_goal(self, cell_: Sequence[int]) -> None:
-        """A new goal: the search starts afresh (its values are costs to the goal). Raises as
-        :meth:`move_to` does."""
-        self._core.set_goal(cell("cell", cell_))
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import uavplan
+        >>> rp = uavplan.Replanner(np.zeros((10, 10), dtype=bool), (0, 0), (9, 0))
+        >>> rp.move_to((4, 0))
+        >>> rp.start, rp.plan().cost
+        ((4, 0), 5.0)
+        """
+        self._core.move_to(_cell("cell", cell))
+
+    def set_goal(self, cell: Sequence[int]) -> None:
+        """A new goal: the search starts afresh (its values are costs to the goal).
+
+        Parameters
+        ----------
+        cell : sequence of int
+            The new goal, free on the current map.
+
+        Raises
+        ------
+        ValueError, IndexError
+            As :meth:`move_to`.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import uavplan
+        >>> rp = uavplan.Replanner(np.zeros((10, 10), dtype=bool), (0, 0), (9, 0))
+        >>> rp.set_goal((0, 9))
+        >>> rp.goal, rp.plan().cost
+        ((0, 9), 9.0)
+        """
+        self._core.set_goal(_cell("cell", cell))
 
     @property
     def start(self) -> tuple[int, ...]:

@@ -70,6 +70,15 @@ def plot_flight(ax: Any, truth: np.ndarray, flight: Mapping[str, Any], *, title:
 def flight_figure(truth: np.ndarray, flight: Mapping[str, Any], *, title: str = "") -> Any:
     """A figure with one flight (:func:`plot_flight`).
 
+    Parameters
+    ----------
+    truth : numpy.ndarray of bool
+        The true map the flight flew in.
+    flight : dict
+        :func:`~uavplan.experiments.unknown.fly`'s result.
+    title : str, default ""
+        The axes' title.
+
     Returns
     -------
     matplotlib.figure.Figure
