@@ -68,3 +68,15 @@ pub(crate) fn walk_cost(grid: &OccupancyGrid, path: &[[usize; 3]], cc: bool) -> 
     }
     Some(cost)
 }
+
+/// Two free cells of a 2D `grid` picked by `ends` (each taken modulo the free cells), or None
+/// when every cell is blocked: the start and goal of the search proptests.
+pub(crate) fn free_ends(grid: &OccupancyGrid, ends: [u64; 2]) -> Option<([i64; 2], [i64; 2])> {
+    let [nx, ny, _] = grid.dims();
+    let free: Vec<[i64; 2]> = (0..nx * ny)
+        .map(|i| [(i / ny) as i64, (i % ny) as i64])
+        .filter(|p| !grid.is_blocked([p[0], p[1], 0]))
+        .collect();
+    let pick = |e: u64| free[(e % free.len() as u64) as usize];
+    (!free.is_empty()).then(|| (pick(ends[0]), pick(ends[1])))
+}

@@ -607,7 +607,7 @@ fn chain(nodes: &[Node], goal: usize, stride: usize) -> Result<(Vec<[usize; 3]>,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::test_grids::{random_grid, walk_cost};
+    use crate::grid::test_grids::{free_ends, random_grid, walk_cost};
     use crate::search::{astar, jps, SearchOptions};
     use proptest::prelude::*;
 
@@ -636,13 +636,9 @@ mod tests {
             ends in any::<[u64; 2]>(),
         ) {
             let grid = random_grid(&[nx, ny], density, seed);
-            let free: Vec<[i64; 2]> = (0..nx * ny)
-                .map(|i| [(i / ny) as i64, (i % ny) as i64])
-                .filter(|p| !grid.is_blocked([p[0], p[1], 0]))
-                .collect();
-            prop_assume!(!free.is_empty());
-            let s = free[(ends[0] % free.len() as u64) as usize];
-            let g = free[(ends[1] % free.len() as u64) as usize];
+            let picked = free_ends(&grid, ends);
+            prop_assume!(picked.is_some());
+            let (s, g) = picked.unwrap();
             let got = plan(&grid, &s, &g, cc);
             let a = SearchOptions { corner_cutting: cc, ..Default::default() };
             let mut ws = Workspace::default();
